@@ -1,0 +1,48 @@
+# Thesis chapter 4 (Fig. 4.6): the MOVO among three tables with cylinders and boxes
+# (clutter). Weights count the obstacles in each arm's workspace (Def. 4.2.5).
+name: movo_three_tables
+frame: world
+graph: {reach_model: sphere, weight: obstacle_count}
+robots:
+  - name: movo
+    model: movo
+    base_pose: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0.0]}
+    mobile: true
+    base_frame: movo/base_link
+    joints: {linear_joint: 0.35, pan_joint: 0.0, tilt_joint: 0.0}
+    arms:
+      # The thesis's movo_homed configuration.
+      - name: right
+        root: right_base_link
+        tip: right_ee_link
+        home: [-1.5, -0.2, -0.15, -2.0, 2.0, -1.24, -1.1]
+      - name: left
+        root: left_base_link
+        tip: left_ee_link
+        home: [1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1]
+bodies:
+  - {name: table1, shape: box, dimensions: [1.0, 0.7, 0.84], pose: {xyz: [0.0, -0.8, 0.42]}}
+  - {name: table2, shape: box, dimensions: [0.8, 1.2, 0.74], pose: {xyz: [1.1, 0.0, 0.37]}}
+  - {name: table3, shape: box, dimensions: [1.0, 0.7, 0.74], pose: {xyz: [0.0, 0.85, 0.37]}}
+  - {name: can1, shape: cylinder, dimensions: [0.035, 0.12], pose: {xyz: [1.0, -0.2, 0.80]}}
+  - {name: can2, shape: cylinder, dimensions: [0.04, 0.15], pose: {xyz: [0.85, 0.15, 0.815]}}
+  - {name: box1, shape: box, dimensions: [0.08, 0.12, 0.10], pose: {xyz: [1.2, 0.3, 0.79]}}
+  - {name: box2, shape: box, dimensions: [0.10, 0.10, 0.16], pose: {xyz: [0.2, -0.7, 0.92]}}
+  - {name: can3, shape: cylinder, dimensions: [0.03, 0.10], pose: {xyz: [0.3, 0.7, 0.79]}}
+  - {name: box3, shape: box, dimensions: [0.12, 0.08, 0.08], pose: {xyz: [-0.2, 0.75, 0.78]}}
+objects:
+  - {name: pringles, shape: cylinder, dimensions: [0.035, 0.12], pose: {xyz: [0.9, 0.5, 0.80]}, mass: 0.1}
+  - {name: cereal, shape: box, dimensions: [0.06, 0.14, 0.20], pose: {xyz: [0.25, 0.9, 0.84]}, mass: 0.3}
+tasks:
+  - {name: pringles_to_table1, object: pringles, goal: {xyz: [0.4, -0.5, 0.90]}}
+  - {name: cereal_to_table2, object: cereal, goal: {xyz: [0.9, -0.3, 0.84]}}
+cameras:
+  - name: head_kinect
+    parent: movo/kinect_optical_frame
+    pose: {xyz: [0, 0, 0]}
+    width: 640
+    height: 480
+    fov: 1.0122
+    range: [0.4, 4.0]
+    rate: 5
+    noise: 0.002

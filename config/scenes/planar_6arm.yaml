@@ -1,0 +1,57 @@
+# Thesis Fig. 3.4: six planar single-link arms on a ring (circumradius 0.5 m, so only
+# neighbours on the ring share workspace). The object starts by r1 and ends by r5; the
+# shortest arm sequence is r1 -> r6 -> r5.
+name: planar_6arm
+frame: world
+graph: {reach_model: sphere, weight: hops}
+robots:
+  - name: r1
+    model: planar_arm
+    args: {links: "0.3"}
+    base_pose: {xyz: [0.000000, 0.500000, 0.0], rpy: [0, 0, 0]}
+    arms:
+      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+  - name: r2
+    model: planar_arm
+    args: {links: "0.3"}
+    base_pose: {xyz: [0.433013, 0.250000, 0.0], rpy: [0, 0, 0]}
+    arms:
+      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+  - name: r3
+    model: planar_arm
+    args: {links: "0.3"}
+    base_pose: {xyz: [0.433013, -0.250000, 0.0], rpy: [0, 0, 0]}
+    arms:
+      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+  - name: r4
+    model: planar_arm
+    args: {links: "0.3"}
+    base_pose: {xyz: [0.000000, -0.500000, 0.0], rpy: [0, 0, 0]}
+    arms:
+      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+  - name: r5
+    model: planar_arm
+    args: {links: "0.3"}
+    base_pose: {xyz: [-0.433013, -0.250000, 0.0], rpy: [0, 0, 0]}
+    arms:
+      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+  - name: r6
+    model: planar_arm
+    args: {links: "0.3"}
+    base_pose: {xyz: [-0.433013, 0.250000, 0.0], rpy: [0, 0, 0]}
+    arms:
+      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+objects:
+  - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [0.0, 0.75, 0.0]}, mass: 0.05}
+tasks:
+  - {name: carry_puck, object: puck, goal: {xyz: [-0.649519, -0.375, 0.0]}}
+cameras:
+  - name: overhead
+    parent: world
+    pose: {xyz: [0.0, 0.0, 2.0], rpy: [3.141592653589793, 0, -1.5707963267948966]}
+    width: 320
+    height: 240
+    fov: 1.2
+    range: [0.3, 4.0]
+    rate: 5
+    noise: 0.002

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.10)
+project(ssg_perception)
+# No content yet: the package builds and says in package.xml what it is for.
+find_package(catkin REQUIRED COMPONENTS ssg_msgs)
+catkin_package(CATKIN_DEPENDS ssg_msgs)

@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.10)
+project(ssg_planner)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp ssg_msgs std_msgs geometry_msgs shape_msgs visualization_msgs tf2 tf2_ros kdl_parser)
+find_package(Eigen3 REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ssg_core
+  CATKIN_DEPENDS roscpp ssg_msgs std_msgs geometry_msgs shape_msgs visualization_msgs tf2 tf2_ros kdl_parser
+  DEPENDS EIGEN3 orocos_kdl urdfdom
+)
+
+# ---- ssg_core: the algorithms, with no ROS include -------------------------------
+add_library(ssg_core
+  src/core/geometry.cpp
+  src/core/scene.cpp
+  src/core/robot_model.cpp
+  src/core/reach.cpp
+  src/core/graph.cpp
+  src/core/sequence.cpp
+  src/core/world.cpp
+  src/core/report.cpp
+)
+target_include_directories(ssg_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS}
+  ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+target_link_libraries(ssg_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES} ${kdl_parser_LIBRARIES} yaml-cpp)
+target_compile_options(ssg_core PRIVATE -DSSG_CORE_NO_ROS)
+
+# ---- ROS layer --------------------------------------------------------------------
+add_library(ssg_ros src/ros/conversions.cpp src/ros/dssg_node.cpp src/ros/markers.cpp)
+target_include_directories(ssg_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(ssg_ros ssg_core ${catkin_LIBRARIES})
+add_dependencies(ssg_ros ${catkin_EXPORTED_TARGETS})
+
+add_executable(dssg_node src/nodes/dssg_node_main.cpp)
+target_link_libraries(dssg_node ssg_ros)
+
+add_executable(scene_obstacles_node src/nodes/scene_obstacles_node.cpp)
+target_link_libraries(scene_obstacles_node ssg_ros)
+
+# ---- command-line tools (no master) ----------------------------------------------
+add_executable(ssg_graph src/ssg_graph_main.cpp)
+target_link_libraries(ssg_graph ssg_core)
+
+add_executable(bench_graph bench/bench_graph.cpp)
+target_link_libraries(bench_graph ssg_core)
+
+install(TARGETS ssg_core ssg_ros dssg_node scene_obstacles_node ssg_graph bench_graph
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+
+# ---- tests ------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  get_filename_component(SSG_PKG_DIR ${CMAKE_CURRENT_SOURCE_DIR} REALPATH)
+  get_filename_component(SSG_TOP ${SSG_PKG_DIR}/../.. ABSOLUTE)
+  foreach(t test_scene test_robot_model test_reach test_graph test_sequence)
+    catkin_add_gtest(${t} test/${t}.cpp)
+    target_link_libraries(${t} ssg_core gtest_main)
+    target_compile_definitions(${t} PRIVATE SSG_TOP="${SSG_TOP}"
+      SSG_TEST_RESOURCES="${CMAKE_CURRENT_SOURCE_DIR}/test/resources")
+  endforeach()
+  catkin_add_gtest(test_conversions test/test_conversions.cpp)
+  target_link_libraries(test_conversions ssg_ros gtest_main)
+
+  find_package(rostest REQUIRED)
+  add_rostest(test/dssg_node.test)
+endif()

@@ -1,0 +1,89 @@
+#pragma once
+/// @file robot_model.h
+/// Robot models from URDF: the KDL tree of a robot and its arms as KDL chains with
+/// joint limits and forward kinematics. Lengths in m, angles in rad.
+
+#include <Eigen/Geometry>
+#include <kdl/chain.hpp>
+#include <kdl/tree.hpp>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace ssg
+{
+/// A model that cannot be built (bad URDF, unknown link, xacro failure).
+class ModelError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Expands a xacro file with arguments ("name:=value") by running the xacro program
+/// (SSG_XACRO, else `xacro` on PATH). @throws ModelError with xacro's own message.
+std::string expandXacro(const std::string& file, const std::map<std::string, std::string>& args);
+
+struct JointLimits
+{
+  double lower = 0.0;       ///< [rad or m]
+  double upper = 0.0;       ///< [rad or m]
+  double velocity = 0.0;    ///< [rad/s or m/s]
+  bool continuous = false;  ///< no position limits
+};
+
+/// One arm: a serial chain from a root link to a tool point.
+class ArmModel
+{
+public:
+  ArmModel(KDL::Chain chain, std::vector<std::string> joint_names, std::vector<JointLimits> limits,
+           std::string root, std::string tip);
+
+  const KDL::Chain& chain() const { return chain_; }
+  const std::vector<std::string>& jointNames() const { return joint_names_; }
+  const std::vector<JointLimits>& limits() const { return limits_; }
+  const std::string& root() const { return root_; }
+  const std::string& tip() const { return tip_; }
+  std::size_t dof() const { return joint_names_.size(); }
+
+  /// Pose of the tip link in the root link frame at configuration @p q (size dof()).
+  Eigen::Isometry3d forward(const std::vector<double>& q) const;
+  /// Poses in the root frame of every movable joint's frame, then the tip, at @p q.
+  std::vector<Eigen::Isometry3d> jointFrames(const std::vector<double>& q) const;
+  /// Joint axes in the root frame at @p q, one per movable joint (unit vectors).
+  std::vector<Eigen::Vector3d> jointAxes(const std::vector<double>& q) const;
+  /// True when every value of @p q lies within its joint's limits (+ tol).
+  bool withinLimits(const std::vector<double>& q, double tol = 1e-9) const;
+
+private:
+  KDL::Chain chain_;
+  std::vector<std::string> joint_names_;
+  std::vector<JointLimits> limits_;
+  std::string root_, tip_;
+};
+
+/// A robot: the URDF's KDL tree.
+class RobotModel
+{
+public:
+  /// @throws ModelError when the URDF does not parse or has no tree.
+  explicit RobotModel(const std::string& urdf_xml);
+
+  const std::string& name() const { return name_; }
+  const std::string& rootLink() const { return root_link_; }
+  const std::string& urdf() const { return urdf_; }
+  bool hasLink(const std::string& link) const;
+  bool hasJoint(const std::string& joint) const;
+
+  /// The arm from @p root to @p tip. @throws ModelError on an unknown link or no chain.
+  ArmModel arm(const std::string& root, const std::string& tip) const;
+  /// Pose of @p link in the root link's frame, movable joints at @p joints (others 0).
+  Eigen::Isometry3d linkPose(const std::string& link, const std::map<std::string, double>& joints) const;
+
+private:
+  std::string urdf_, name_, root_link_;
+  KDL::Tree tree_;
+  std::map<std::string, JointLimits> limits_;
+};
+}  // namespace ssg

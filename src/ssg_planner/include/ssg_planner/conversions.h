@@ -1,0 +1,43 @@
+#pragma once
+/// @file conversions.h
+/// The one bridge between ssg_core types and ROS messages (toMsg / fromMsg).
+
+#include <geometry_msgs/Point.h>
+#include <geometry_msgs/Pose.h>
+#include <ros/time.h>
+#include <ssg_msgs/ArmSequence.h>
+#include <ssg_msgs/MeetPoint.h>
+#include <ssg_msgs/ObstacleArray.h>
+#include <ssg_msgs/SharedSpaceGraph.h>
+
+#include <string>
+#include <vector>
+
+#include "ssg_core/graph.h"
+#include "ssg_core/sequence.h"
+
+namespace ssg
+{
+geometry_msgs::Pose toMsg(const Eigen::Isometry3d& pose);
+geometry_msgs::Point toMsg(const Eigen::Vector3d& p);
+Eigen::Vector3d fromMsg(const geometry_msgs::Point& p);
+
+/// A pose from a message. @return false (and why in @p error) on a non-finite value or
+/// a quaternion whose norm is not 1 within 1e-3 (a near-unit one is normalised).
+bool fromMsg(const geometry_msgs::Pose& msg, Eigen::Isometry3d& pose, std::string& error);
+
+/// The graph as a message: nodes, edges, and what @p changes says changed since the
+/// previous version (edges_removed from @p removed, the edges as they were).
+ssg_msgs::SharedSpaceGraph toMsg(const SharedSpaceGraph& graph, const GraphChanges& changes,
+                                 const std::vector<GraphEdge>& removed, const std::string& frame,
+                                 const ros::Time& stamp);
+ssg_msgs::SharedSpaceEdge toMsg(const GraphEdge& edge);
+ssg_msgs::ArmSequence toMsg(const SharedSpaceGraph& graph, const ArmSequence& sequence);
+ssg_msgs::MeetPoint toMsg(const SharedSpaceGraph& graph, const MeetPoint& mp);
+
+/// Obstacles from a message, poses in msg.header.frame_id. @return false (and a message
+/// naming the obstacle and field in @p error) when any obstacle is malformed; then
+/// @p out is left as it was.
+bool fromMsg(const ssg_msgs::ObstacleArray& msg, std::vector<Obstacle>& out, std::string& error);
+ssg_msgs::Obstacle toMsg(const Obstacle& obstacle);
+}  // namespace ssg

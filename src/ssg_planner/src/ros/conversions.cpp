@@ -1,0 +1,227 @@
+#include "ssg_planner/conversions.h"
+
+#include <shape_msgs/SolidPrimitive.h>
+
+#include <cmath>
+#include <set>
+
+namespace ssg
+{
+geometry_msgs::Pose toMsg(const Eigen::Isometry3d& pose)
+{
+  geometry_msgs::Pose m;
+  m.position = toMsg(Eigen::Vector3d(pose.translation()));
+  const Eigen::Quaterniond q(pose.linear());
+  m.orientation.x = q.x();
+  m.orientation.y = q.y();
+  m.orientation.z = q.z();
+  m.orientation.w = q.w();
+  return m;
+}
+
+geometry_msgs::Point toMsg(const Eigen::Vector3d& p)
+{
+  geometry_msgs::Point m;
+  m.x = p.x();
+  m.y = p.y();
+  m.z = p.z();
+  return m;
+}
+
+Eigen::Vector3d fromMsg(const geometry_msgs::Point& p)
+{
+  return {p.x, p.y, p.z};
+}
+
+bool fromMsg(const geometry_msgs::Pose& msg, Eigen::Isometry3d& pose, std::string& error)
+{
+  const auto& p = msg.position;
+  const auto& o = msg.orientation;
+  for (double v : {p.x, p.y, p.z})
+    if (!std::isfinite(v))
+    {
+      error = "position has a non-finite value";
+      return false;
+    }
+  for (double v : {o.x, o.y, o.z, o.w})
+    if (!std::isfinite(v))
+    {
+      error = "orientation has a non-finite value";
+      return false;
+    }
+  Eigen::Quaterniond q(o.w, o.x, o.y, o.z);
+  if (std::abs(q.norm() - 1.0) > 1e-3)
+  {
+    error = "orientation is not a unit quaternion (norm " + std::to_string(q.norm()) + ")";
+    return false;
+  }
+  pose = Eigen::Isometry3d::Identity();
+  pose.linear() = q.normalized().toRotationMatrix();
+  pose.translation() = fromMsg(p);
+  return true;
+}
+
+ssg_msgs::SharedSpaceEdge toMsg(const GraphEdge& e)
+{
+  ssg_msgs::SharedSpaceEdge m;
+  m.a = e.a;
+  m.b = e.b;
+  m.weight = e.weight;
+  m.distance = e.distance;
+  m.shared_center = toMsg(e.shared_center);
+  m.shared_radius = e.shared_radius;
+  m.shared_volume = e.shared_volume;
+  return m;
+}
+
+ssg_msgs::SharedSpaceGraph toMsg(const SharedSpaceGraph& g, const GraphChanges& changes,
+                                 const std::vector<GraphEdge>& removed, const std::string& frame,
+                                 const ros::Time& stamp)
+{
+  ssg_msgs::SharedSpaceGraph m;
+  m.header.frame_id = frame;
+  m.header.stamp = stamp;
+  m.version = g.version();
+  switch (g.options().weight)
+  {
+    case WeightMode::HOPS: m.weight_mode = ssg_msgs::SharedSpaceGraph::WEIGHT_HOPS; break;
+    case WeightMode::OBSTACLE_COUNT: m.weight_mode = ssg_msgs::SharedSpaceGraph::WEIGHT_OBSTACLE_COUNT; break;
+    case WeightMode::OBSTACLE_VOLUME: m.weight_mode = ssg_msgs::SharedSpaceGraph::WEIGHT_OBSTACLE_VOLUME; break;
+  }
+  const ReachModel model = g.options().reach_model;
+  for (const auto& n : g.nodes())
+  {
+    ssg_msgs::ArmNode a;
+    a.id = n.arm.id;
+    a.robot = n.arm.robot;
+    a.arm = n.arm.arm;
+    a.mobile = n.arm.mobile;
+    a.base_pose = toMsg(n.arm.base_pose);
+    a.reach_model = model == ReachModel::SPHERE ? ssg_msgs::ArmNode::REACH_SPHERE : ssg_msgs::ArmNode::REACH_VOLUME;
+    a.reach_center = toMsg(n.center);
+    a.reach_radius = n.arm.sphere.radius;
+    a.reach_volume = n.workspaceVolume(model);
+    a.voxel_size = model == ReachModel::VOLUME && n.arm.volume ? n.arm.volume->voxel_size : 0.0;
+    a.obstacle_count = static_cast<std::uint32_t>(n.obstacle_count);
+    a.obstacle_volume = n.obstacle_volume;
+    m.nodes.push_back(a);
+  }
+  const auto edges = g.edges();
+  auto indexOf = [&](int a, int b) {
+    for (std::size_t i = 0; i < edges.size(); ++i)
+      if (edges[i].a == a && edges[i].b == b)
+        return static_cast<std::uint32_t>(i);
+    return static_cast<std::uint32_t>(edges.size());
+  };
+  for (const auto& e : edges)
+    m.edges.push_back(toMsg(e));
+  for (const auto& [a, b] : changes.added)
+    m.edges_added.push_back(indexOf(a, b));
+  for (const auto& [a, b] : changes.reweighted)
+    m.edges_reweighted.push_back(indexOf(a, b));
+  for (const auto& e : removed)
+    m.edges_removed.push_back(toMsg(e));
+  return m;
+}
+
+ssg_msgs::ArmSequence toMsg(const SharedSpaceGraph& g, const ArmSequence& s)
+{
+  ssg_msgs::ArmSequence m;
+  for (int i : s.arms)
+    m.arms.push_back(g.nodes()[i].arm.id);
+  m.cost = s.cost;
+  m.hops = static_cast<std::uint32_t>(s.hops());
+  return m;
+}
+
+ssg_msgs::MeetPoint toMsg(const SharedSpaceGraph& g, const MeetPoint& mp)
+{
+  ssg_msgs::MeetPoint m;
+  m.giver = g.nodes()[mp.giver].arm.id;
+  m.receiver = g.nodes()[mp.receiver].arm.id;
+  m.position = toMsg(mp.position);
+  m.clearance = mp.clearance;
+  return m;
+}
+
+bool fromMsg(const ssg_msgs::ObstacleArray& msg, std::vector<Obstacle>& out, std::string& error)
+{
+  using SP = shape_msgs::SolidPrimitive;
+  std::vector<Obstacle> result;
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < msg.obstacles.size(); ++i)
+  {
+    const auto& o = msg.obstacles[i];
+    const std::string where = "obstacles[" + std::to_string(i) + "] ('" + o.id + "')";
+    if (o.id.empty())
+    {
+      error = "obstacles[" + std::to_string(i) + "].id is empty";
+      return false;
+    }
+    if (!ids.insert(o.id).second)
+    {
+      error = where + ".id is a duplicate";
+      return false;
+    }
+    Obstacle ob;
+    ob.id = o.id;
+    std::string why;
+    if (!fromMsg(o.pose, ob.pose, why))
+    {
+      error = where + ".pose: " + why;
+      return false;
+    }
+    const auto& d = o.shape.dimensions;
+    std::size_t need = 0;
+    switch (o.shape.type)
+    {
+      case SP::BOX: ob.shape.type = Shape::BOX; need = 3; break;
+      case SP::CYLINDER: ob.shape.type = Shape::CYLINDER; need = 2; break;
+      case SP::SPHERE: ob.shape.type = Shape::SPHERE; need = 1; break;
+      default:
+        error = where + ".shape.type " + std::to_string(o.shape.type) + " is not BOX, CYLINDER or SPHERE";
+        return false;
+    }
+    if (d.size() != need)
+    {
+      error = where + ".shape.dimensions: expected " + std::to_string(need) + " values, got " +
+              std::to_string(d.size());
+      return false;
+    }
+    for (double v : d)
+      if (!std::isfinite(v) || v <= 0.0)
+      {
+        error = where + ".shape.dimensions: every value must be finite and positive";
+        return false;
+      }
+    if (ob.shape.type == Shape::CYLINDER)
+      ob.shape.dimensions = {d[SP::CYLINDER_RADIUS], d[SP::CYLINDER_HEIGHT]};
+    else
+      ob.shape.dimensions.assign(d.begin(), d.end());
+    result.push_back(ob);
+  }
+  out = std::move(result);
+  return true;
+}
+
+ssg_msgs::Obstacle toMsg(const Obstacle& o)
+{
+  using SP = shape_msgs::SolidPrimitive;
+  ssg_msgs::Obstacle m;
+  m.id = o.id;
+  m.pose = toMsg(o.pose);
+  const auto& d = o.shape.dimensions;
+  switch (o.shape.type)
+  {
+    case Shape::BOX: m.shape.type = SP::BOX; m.shape.dimensions = {d[0], d[1], d[2]}; break;
+    case Shape::CYLINDER:
+      m.shape.type = SP::CYLINDER;
+      m.shape.dimensions.resize(2);
+      m.shape.dimensions[SP::CYLINDER_HEIGHT] = d[1];
+      m.shape.dimensions[SP::CYLINDER_RADIUS] = d[0];
+      break;
+    case Shape::SPHERE: m.shape.type = SP::SPHERE; m.shape.dimensions = {d[0]}; break;
+  }
+  return m;
+}
+}  // namespace ssg

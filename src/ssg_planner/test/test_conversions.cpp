@@ -1,0 +1,132 @@
+// Message conversions round-trip without a master, and malformed messages are refused
+// with a message that names the field.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "ssg_planner/conversions.h"
+#include "ssg_planner/markers.h"
+
+namespace
+{
+ssg::Obstacle shape(const std::string& id, ssg::Shape::Type t, std::vector<double> d, const Eigen::Vector3d& p)
+{
+  ssg::Obstacle o;
+  o.id = id;
+  o.shape.type = t;
+  o.shape.dimensions = std::move(d);
+  o.pose = Eigen::Isometry3d::Identity();
+  o.pose.translation() = p;
+  o.pose.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  return o;
+}
+}  // namespace
+
+TEST(Conversions, ObstaclesRoundTrip)
+{
+  const std::vector<ssg::Obstacle> in = {shape("b", ssg::Shape::BOX, {0.1, 0.2, 0.3}, {1, 2, 3}),
+                                         shape("c", ssg::Shape::CYLINDER, {0.05, 0.4}, {0, 1, 0}),
+                                         shape("s", ssg::Shape::SPHERE, {0.07}, {-1, 0, 2})};
+  ssg_msgs::ObstacleArray msg;
+  for (const auto& o : in)
+    msg.obstacles.push_back(ssg::toMsg(o));
+  // SolidPrimitive keeps a cylinder as [height, radius].
+  EXPECT_DOUBLE_EQ(msg.obstacles[1].shape.dimensions[shape_msgs::SolidPrimitive::CYLINDER_HEIGHT], 0.4);
+  std::vector<ssg::Obstacle> out;
+  std::string error;
+  ASSERT_TRUE(ssg::fromMsg(msg, out, error)) << error;
+  ASSERT_EQ(out.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i)
+  {
+    EXPECT_EQ(out[i].id, in[i].id);
+    EXPECT_EQ(out[i].shape.type, in[i].shape.type);
+    EXPECT_EQ(out[i].shape.dimensions, in[i].shape.dimensions);
+    EXPECT_TRUE(out[i].pose.isApprox(in[i].pose, 1e-12));
+  }
+}
+
+TEST(Conversions, MalformedObstaclesAreRefused)
+{
+  const ssg_msgs::Obstacle good = ssg::toMsg(shape("b", ssg::Shape::BOX, {0.1, 0.2, 0.3}, {1, 2, 3}));
+  auto refuse = [&](ssg_msgs::Obstacle bad, const std::string& needle) {
+    ssg_msgs::ObstacleArray msg;
+    msg.obstacles = {good, bad};
+    std::vector<ssg::Obstacle> out = {shape("keep", ssg::Shape::SPHERE, {1.0}, {0, 0, 0})};
+    std::string error;
+    EXPECT_FALSE(ssg::fromMsg(msg, out, error));
+    EXPECT_NE(error.find(needle), std::string::npos) << error;
+    ASSERT_EQ(out.size(), 1u);  // left as it was
+    EXPECT_EQ(out[0].id, "keep");
+  };
+  auto b = good;
+  b.id = "nan";
+  b.pose.position.y = std::numeric_limits<double>::quiet_NaN();
+  refuse(b, "obstacles[1] ('nan').pose: position");
+  b = good;
+  b.id = "q";
+  b.pose.orientation.w = 3.0;
+  refuse(b, "not a unit quaternion");
+  b = good;
+  b.id = "t";
+  b.shape.type = 42;
+  refuse(b, "shape.type 42");
+  b = good;
+  b.id = "d";
+  b.shape.dimensions = {0.1};
+  refuse(b, "expected 3 values");
+  b = good;
+  b.id = "neg";
+  b.shape.dimensions = {0.1, -1, 0.1};
+  refuse(b, "finite and positive");
+  b = good;  // same id twice
+  refuse(b, "duplicate");
+  b = good;
+  b.id = "";
+  refuse(b, "id is empty");
+}
+
+TEST(Conversions, GraphMessageCarriesNodesEdgesAndChanges)
+{
+  ssg::SharedSpaceGraph g;
+  ssg::ArmDescription a;
+  a.id = "r1/arm";
+  a.robot = "r1";
+  a.arm = "arm";
+  a.sphere.radius = 0.3;
+  g.addArm(a);
+  a.id = "r2/arm";
+  a.robot = "r2";
+  a.base_pose.translation() = Eigen::Vector3d(0.5, 0, 0);
+  a.mobile = true;
+  g.addArm(a);
+  const auto ch = g.build();
+  const auto m = ssg::toMsg(g, ch, {}, "world", ros::Time(12.5));
+  EXPECT_EQ(m.header.frame_id, "world");
+  EXPECT_EQ(m.version, 1u);
+  ASSERT_EQ(m.nodes.size(), 2u);
+  EXPECT_EQ(m.nodes[1].id, "r2/arm");
+  EXPECT_TRUE(m.nodes[1].mobile);
+  EXPECT_DOUBLE_EQ(m.nodes[1].base_pose.position.x, 0.5);
+  EXPECT_DOUBLE_EQ(m.nodes[1].reach_radius, 0.3);
+  ASSERT_EQ(m.edges.size(), 1u);
+  EXPECT_EQ(m.edges_added, std::vector<std::uint32_t>{0});
+  EXPECT_NEAR(m.edges[0].shared_center.x, 0.25, 1e-12);
+
+  const auto markers = ssg::graphMarkers(g, {}, "world", ros::Time(1.0));
+  EXPECT_EQ(markers.markers.front().action, visualization_msgs::Marker::DELETEALL);
+  bool has_edges = false;
+  for (const auto& mk : markers.markers)
+    has_edges |= mk.ns == "edges" && mk.points.size() == 2;
+  EXPECT_TRUE(has_edges);
+}
+
+TEST(Conversions, PoseRoundTrip)
+{
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.translation() = Eigen::Vector3d(1, -2, 3);
+  p.linear() = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0, 1, 1).normalized()).toRotationMatrix();
+  Eigen::Isometry3d q;
+  std::string error;
+  ASSERT_TRUE(ssg::fromMsg(ssg::toMsg(p), q, error));
+  EXPECT_TRUE(q.isApprox(p, 1e-12));
+}
