@@ -1,0 +1,75 @@
+"""Top-level tests of what a user runs from the shell: the robot models expand with the
+venv's xacro, ssg_graph (the demo's tool) answers every scene, bad scene files fail with
+the file, the key path and the reason, and the benchmark runs."""
+import os
+import re
+import subprocess
+from pathlib import Path
+
+import pytest
+
+TOP = Path(__file__).resolve().parents[1]
+DEVEL = TOP / "catkin_ws" / "devel" / "lib" / "ssg_planner"
+SCENES = sorted((TOP / "config" / "scenes").glob("*.yaml"))
+
+
+def run(*args, timeout=300):
+    return subprocess.run([str(a) for a in args], capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.mark.parametrize("model,args", [("planar_arm", ["links:=0.3 0.3 0.15"]), ("movo", []), ("lrmate200ic", [])])
+def test_models_expand_with_the_ros1_xacro(model, args):
+    r = run("xacro", TOP / "config" / "robots" / f"{model}.urdf.xacro", *args)
+    assert r.returncode == 0, r.stderr
+    assert "<robot" in r.stdout and "$(" not in r.stdout and "${" not in r.stdout
+
+
+def test_every_thesis_scene_is_there():
+    names = {p.stem for p in SCENES}
+    assert {"planar_3arm", "planar_4arm", "planar_6arm", "planar_parallel", "planar3dof_1arm", "planar3dof_2arm",
+            "movo_two_tables", "movo_three_tables", "grocery_four_arms"} <= names
+
+
+@pytest.mark.parametrize("scene", SCENES, ids=[p.stem for p in SCENES])
+def test_ssg_graph_answers_every_scene(scene):
+    r = run(DEVEL / "ssg_graph", "--scene", scene)
+    assert r.returncode == 0, r.stderr
+    assert "D-SSG version 1:" in r.stdout
+    assert r.stdout.count("arm sequence:") >= 1
+    assert "none (" not in r.stdout, r.stdout  # every task of a shipped scene has a sequence
+
+
+def test_six_arm_demo_output():
+    r = run(DEVEL / "ssg_graph", "--scene", TOP / "config" / "scenes" / "planar_6arm.yaml")
+    assert r.returncode == 0, r.stderr
+    assert "6 arms, 6 edges" in r.stdout
+    assert "arm sequence: r1/arm -> r6/arm -> r5/arm  (2 handoffs" in r.stdout
+    assert len(re.findall(r"meet point r\d/arm -> r\d/arm at", r.stdout)) == 2
+
+
+def test_query_from_the_command_line():
+    r = run(DEVEL / "ssg_graph", "--scene", TOP / "config" / "scenes" / "planar_3arm.yaml",
+            "--o-init", "-0.2", "0", "0", "--o-goal", "5", "5", "0")
+    assert r.returncode == 0
+    assert "none (NO_GOAL_ARM)" in r.stdout
+
+
+def test_bad_scene_fails_with_file_key_and_reason(tmp_path):
+    text = (TOP / "config" / "scenes" / "planar_3arm.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text.replace("xyz: [0.5, 0.0, 0.0]", "xyz: [0.5, .nan, 0.0]"))
+    r = run(DEVEL / "ssg_graph", "--scene", bad, "--robots-dir", TOP / "config" / "robots")
+    assert r.returncode == 1
+    assert f"{bad}: robots[1].base_pose.xyz[1]: expected a finite number" in r.stderr
+
+
+def test_bad_arguments_print_usage():
+    r = run(DEVEL / "ssg_graph", "--scene")
+    assert r.returncode == 2 and "usage:" in r.stderr
+
+
+def test_benchmark_runs_and_prints_its_table():
+    r = run(DEVEL / "bench_graph", "--sizes", "10,100", "--updates", "50")
+    assert r.returncode == 0, r.stderr
+    rows = [l for l in r.stdout.splitlines() if re.match(r"\| (10|100) \|", l)]
+    assert len(rows) == 2, r.stdout
