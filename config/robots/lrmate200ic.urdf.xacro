@@ -32,8 +32,8 @@
   </xacro:macro>
 
   <link name="base_link">
+    <!-- No inertial: KDL takes no inertia on the root link (the base is fixed anyway). -->
     <xacro:extent_box x0="-0.145" x1="0.095" y0="-0.095" y1="0.095" z0="0" z1="0.156"/>
-    <xacro:box_inertia m="10" x="0.24" y="0.19" z="0.156"/>
   </link>
   <link name="link_1">
     <xacro:extent_box x0="-0.090" x1="0.139" y0="-0.123" y1="0.127" z0="-0.173" z1="0.067"/>

@@ -1,7 +1,9 @@
 # Thesis chapters 4 and 5 (Figs. 4.2, 4.8): grocery packing with four arms: two fixed
 # FANUC LR Mate 200iC on pedestals and the MOVO's two arms on its mobile base. Items go
 # from the shelf table by fanuc_a, through fanuc_b, to the MOVO, which packs the bag.
-# At t = 8 s the MOVO drives closer to fanuc_a and the D-SSG changes.
+# At t = 8 s the MOVO drives towards fanuc_a: the D-SSG gains the edges fanuc_a -- movo
+# and the sequence becomes fanuc_a -> movo, one handoff fewer. At t = 12 s a box falls
+# into the fanucs' workspaces and the weights change.
 name: grocery_four_arms
 frame: world
 graph: {reach_model: sphere, weight: obstacle_count}
@@ -37,16 +39,15 @@ bodies:
   - {name: pedestal_b, shape: box, dimensions: [0.3, 0.3, 0.4], pose: {xyz: [-0.9, 0.0, 0.2]}}
   - {name: shelf_table, shape: box, dimensions: [0.5, 0.8, 0.45], pose: {xyz: [-2.6, 0.0, 0.225]}}
   - {name: transfer_table, shape: box, dimensions: [0.4, 0.6, 0.45], pose: {xyz: [-1.45, 0.6, 0.225]}}
-  - {name: bag_table, shape: box, dimensions: [0.6, 0.5, 0.70], pose: {xyz: [0.95, 0.75, 0.35]}}
-  - {name: bag, shape: box, dimensions: [0.30, 0.18, 0.25], pose: {xyz: [0.95, 0.75, 0.825]}}
+  - {name: bag_table, shape: box, dimensions: [0.5, 0.4, 0.70], pose: {xyz: [-0.15, 1.05, 0.35]}}
 objects:
   - {name: soup_can, shape: cylinder, dimensions: [0.035, 0.10], pose: {xyz: [-2.55, 0.0, 0.50]}, mass: 0.3}
   - {name: tea_box, shape: box, dimensions: [0.07, 0.12, 0.06], pose: {xyz: [-2.55, 0.2, 0.48]}, mass: 0.1}
 tasks:
-  - {name: pack_soup, object: soup_can, goal: {xyz: [0.95, 0.68, 0.9]}}
-  - {name: pack_tea, object: tea_box, goal: {xyz: [0.95, 0.80, 0.9]}}
+  - {name: pack_soup, object: soup_can, goal: {xyz: [-0.05, 0.9, 0.75]}}
+  - {name: pack_tea, object: tea_box, goal: {xyz: [0.0, 0.95, 0.73]}}
 disturbances:
-  - {t: 8.0, action: move_base, target: movo, pose: {xyz: [-0.2, 0.4, 0.0], rpy: [0, 0, 3.141592653589793]}}
+  - {t: 8.0, action: move_base, target: movo, pose: {xyz: [-0.3, 0.5, 0.0], rpy: [0, 0, 3.141592653589793]}}
   - t: 12.0
     action: add_obstacle
     body: {name: dropped_box, shape: box, dimensions: [0.2, 0.2, 0.2], pose: {xyz: [-1.3, 0.0, 0.8]}}

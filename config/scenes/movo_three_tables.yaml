@@ -6,7 +6,9 @@ graph: {reach_model: sphere, weight: obstacle_count}
 robots:
   - name: movo
     model: movo
-    base_pose: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0.0]}
+    # The thesis gives no base pose; this one puts o_init in the left arm's reach only
+    # and o_goal in the right arm's only (by 4.5 cm in the sphere model), as it describes.
+    base_pose: {xyz: [-0.30, 0.40, 0.0], rpy: [0, 0, -0.3]}
     mobile: true
     base_frame: movo/base_link
     joints: {linear_joint: 0.35, pan_joint: 0.0, tilt_joint: 0.0}
@@ -23,19 +25,19 @@ robots:
 bodies:
   - {name: table1, shape: box, dimensions: [1.0, 0.7, 0.84], pose: {xyz: [0.0, -0.8, 0.42]}}
   - {name: table2, shape: box, dimensions: [0.8, 1.2, 0.74], pose: {xyz: [1.1, 0.0, 0.37]}}
-  - {name: table3, shape: box, dimensions: [1.0, 0.7, 0.74], pose: {xyz: [0.0, 0.85, 0.37]}}
+  - {name: table3, shape: box, dimensions: [0.8, 0.5, 0.74], pose: {xyz: [0.5, 1.15, 0.37]}}
   - {name: can1, shape: cylinder, dimensions: [0.035, 0.12], pose: {xyz: [1.0, -0.2, 0.80]}}
   - {name: can2, shape: cylinder, dimensions: [0.04, 0.15], pose: {xyz: [0.85, 0.15, 0.815]}}
   - {name: box1, shape: box, dimensions: [0.08, 0.12, 0.10], pose: {xyz: [1.2, 0.3, 0.79]}}
   - {name: box2, shape: box, dimensions: [0.10, 0.10, 0.16], pose: {xyz: [0.2, -0.7, 0.92]}}
-  - {name: can3, shape: cylinder, dimensions: [0.03, 0.10], pose: {xyz: [0.3, 0.7, 0.79]}}
-  - {name: box3, shape: box, dimensions: [0.12, 0.08, 0.08], pose: {xyz: [-0.2, 0.75, 0.78]}}
+  - {name: can3, shape: cylinder, dimensions: [0.03, 0.10], pose: {xyz: [0.7, 1.05, 0.79]}}
+  - {name: box3, shape: box, dimensions: [0.12, 0.08, 0.08], pose: {xyz: [0.55, 1.25, 0.78]}}
 objects:
   - {name: pringles, shape: cylinder, dimensions: [0.035, 0.12], pose: {xyz: [0.9, 0.5, 0.80]}, mass: 0.1}
-  - {name: cereal, shape: box, dimensions: [0.06, 0.14, 0.20], pose: {xyz: [0.25, 0.9, 0.84]}, mass: 0.3}
+  - {name: cereal, shape: box, dimensions: [0.06, 0.14, 0.20], pose: {xyz: [0.3, 1.0, 0.84]}, mass: 0.3}
 tasks:
   - {name: pringles_to_table1, object: pringles, goal: {xyz: [0.4, -0.5, 0.90]}}
-  - {name: cereal_to_table2, object: cereal, goal: {xyz: [0.9, -0.3, 0.84]}}
+  - {name: cereal_to_table1, object: cereal, goal: {xyz: [0.2, -0.6, 0.94]}}
 cameras:
   - name: head_kinect
     parent: movo/kinect_optical_frame

@@ -9,7 +9,9 @@ graph: {reach_model: sphere, weight: obstacle_count}
 robots:
   - name: movo
     model: movo
-    base_pose: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0.0]}
+    # The thesis gives no base pose; this one puts o_init in the left arm's reach only
+    # and o_goal in the right arm's only (by 4.5 cm in the sphere model), as it describes.
+    base_pose: {xyz: [-0.30, 0.40, 0.0], rpy: [0, 0, -0.3]}
     mobile: true
     base_frame: movo/base_link
     joints: {linear_joint: 0.35, pan_joint: 0.0, tilt_joint: 0.0}

@@ -12,7 +12,11 @@ namespace
 {
 int usage()
 {
-  std::cerr << "usage: ssg_graph --scene FILE [--robots-dir DIR] [--o-init X Y Z --o-goal X Y Z]\n";
+  std::cerr << "usage: ssg_graph --scene FILE [--robots-dir DIR] [--o-init X Y Z --o-goal X Y Z]\n"
+               "                 [--no-disturbances]\n"
+               "Prints the D-SSG of the scene, and the arm sequence and meet points of every task\n"
+               "(or of the query), then replays the scene's scripted disturbances and prints what\n"
+               "each changes.\n";
   return 2;
 }
 }  // namespace
@@ -21,6 +25,7 @@ int main(int argc, char** argv)
 {
   std::string scene, robots_dir;
   std::vector<double> o_init, o_goal;
+  bool disturbances = true;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -36,6 +41,8 @@ int main(int argc, char** argv)
     };
     if (a == "--scene" && i + 1 < argc)
       scene = argv[++i];
+    else if (a == "--no-disturbances")
+      disturbances = false;
     else if (a == "--robots-dir" && i + 1 < argc)
       robots_dir = argv[++i];
     else if (a == "--o-init" && i + 3 < argc)
@@ -57,7 +64,7 @@ int main(int argc, char** argv)
   {
     ssg::WorldOptions opts;
     opts.robots_dir = robots_dir;
-    const ssg::World world = ssg::World::load(scene, opts);
+    ssg::World world = ssg::World::load(scene, opts);
     const auto& g = world.graph();
     std::cout << "scene " << world.scene().name << " (" << scene << ")\n";
     ssg::printGraph(std::cout, g);
@@ -66,14 +73,33 @@ int main(int argc, char** argv)
       const auto seq = ssg::shortestSequence(g, a, b, world.searchMethod());
       ssg::printSequence(std::cout, g, a, b, seq, ssg::meetPoints(g, seq));
     };
-    if (!o_init.empty())
-      report("query", Eigen::Vector3d(o_init[0], o_init[1], o_init[2]),
-             Eigen::Vector3d(o_goal[0], o_goal[1], o_goal[2]));
-    else
-      for (const auto& t : world.scene().tasks)
-        report("task " + t.name + ": carry " + t.object, world.scene().object(t.object)->pose.translation(),
-               t.goal.translation());
-  }
+    auto tasks = [&]() {
+      if (!o_init.empty())
+        report("query", Eigen::Vector3d(o_init[0], o_init[1], o_init[2]),
+               Eigen::Vector3d(o_goal[0], o_goal[1], o_goal[2]));
+      else
+        for (const auto& t : world.scene().tasks)
+          report("task " + t.name + ": carry " + t.object, world.objectPose(t.object).translation(),
+                 t.goal.translation());
+    };
+    tasks();
+    if (!disturbances)
+      return 0;
+    for (const auto& d : world.scene().disturbances)
+    {
+      const auto version = g.version();
+      const ssg::GraphChanges ch = world.apply(d);
+      std::cout << "\nat t = " << d.t << " s: " << ssg::DisturbanceSpec::actionName(d.action) << " " << d.target
+                << ": ";
+      if (g.version() == version)
+      {
+        std::cout << "the graph does not change (version " << version << ")\n";
+        continue;
+      }
+      std::cout << "version " << version << " -> " << g.version() << "\n";
+      ssg::printChanges(std::cout, g, ch);
+      tasks();
+    }  }
   catch (const std::exception& e)
   {
     std::cerr << "ssg_graph: " << e.what() << "\n";

@@ -98,6 +98,8 @@ public:
   GraphChanges build();
   /// Moves one base: re-evaluates only that arm's edges (spatial index) and weights.
   GraphChanges setBasePose(int node, const Eigen::Isometry3d& base_pose);
+  /// Moves several bases at once (say, the arms of one robot): one new version at most.
+  GraphChanges setBasePoses(const std::vector<std::pair<int, Eigen::Isometry3d>>& moves);
   /// Replaces the obstacles; recounts every workspace and reweights what changed.
   GraphChanges setObstacles(std::vector<Obstacle> obstacles);
 
@@ -117,6 +119,7 @@ public:
 
 private:
   static std::uint64_t pairKey(int a, int b);
+  void moveNode(int node, const Eigen::Isometry3d& base_pose, GraphChanges& changes);
   void place(int i);                  ///< derived node state from its base pose
   void countObstacles(GraphNode& n) const;
   bool edgeBetween(int i, int j, GraphEdge& e) const;

@@ -4,6 +4,7 @@
 /// their reach models and poses, and the D-SSG built over them.
 
 #include <Eigen/Geometry>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,8 +51,18 @@ public:
   /// Indices of the arms of robot @p robot.
   std::vector<std::size_t> armsOf(std::size_t robot) const;
 
+  /// Moves every arm of robot @p robot for its base at @p base_pose (world frame).
+  GraphChanges moveBase(std::size_t robot, const Eigen::Isometry3d& base_pose);
+  /// Carries out a scripted disturbance on the graph: a base move, an obstacle added or
+  /// removed, or an object moved (which changes objectPose, not the graph).
+  GraphChanges apply(const DisturbanceSpec& disturbance);
+  /// The current pose of an object (the scene's, unless a disturbance moved it).
+  const Eigen::Isometry3d& objectPose(const std::string& object) const;
+
 private:
   Scene scene_;
+  std::vector<Obstacle> obstacles_;
+  std::map<std::string, Eigen::Isometry3d> object_poses_;
   std::vector<WorldArm> arms_;
   SharedSpaceGraph graph_;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -313,14 +314,55 @@ GraphChanges SharedSpaceGraph::build()
 
 GraphChanges SharedSpaceGraph::setBasePose(int i, const Eigen::Isometry3d& pose)
 {
+  return setBasePoses({{i, pose}});
+}
+
+GraphChanges SharedSpaceGraph::setBasePoses(const std::vector<std::pair<int, Eigen::Isometry3d>>& moves)
+{
   if (!built_)
     throw std::logic_error("SharedSpaceGraph::setBasePose before build()");
-  if (i < 0 || i >= static_cast<int>(nodes_.size()))
-    throw std::out_of_range("SharedSpaceGraph::setBasePose: no node " + std::to_string(i));
+  for (const auto& m : moves)
+    if (m.first < 0 || m.first >= static_cast<int>(nodes_.size()))
+      throw std::out_of_range("SharedSpaceGraph::setBasePose: no node " + std::to_string(m.first));
+  // The edges of the moved arms before and after, diffed: exact even when two moved
+  // arms share an edge that one move removes and the other brings back.
+  auto edgesOf = [&](const std::vector<int>& nodes) {
+    std::map<std::pair<int, int>, double> m;
+    for (int i : nodes)
+      for (int j : adj_[i])
+        m[{std::min(i, j), std::max(i, j)}] = edges_.at(pairKey(i, j)).weight;
+    return m;
+  };
+  std::vector<int> touched;
+  for (const auto& m : moves)
+    touched.push_back(m.first);
+  const auto before = edgesOf(touched);
   GraphChanges ch;
+  for (const auto& [i, pose] : moves)
+    moveNode(i, pose, ch);
+  if (ch.moved.empty())
+    return ch;
+  const auto after = edgesOf(touched);
+  for (const auto& [k, w] : after)
+  {
+    auto it = before.find(k);
+    if (it == before.end())
+      ch.added.push_back(k);
+    else if (std::abs(it->second - w) > WEIGHT_EPS)
+      ch.reweighted.push_back(k);
+  }
+  for (const auto& [k, w] : before)
+    if (!after.count(k))
+      ch.removed.push_back(k);
+  ++version_;
+  return ch;
+}
+
+void SharedSpaceGraph::moveNode(int i, const Eigen::Isometry3d& pose, GraphChanges& ch)
+{
   GraphNode& n = nodes_[i];
   if (!poseMoved(n.arm.base_pose, pose, options_.position_tolerance, options_.angle_tolerance))
-    return ch;
+    return;
   const int old_count = n.obstacle_count;
   const double old_volume = n.obstacle_volume;
   gridRemove(i);
@@ -339,27 +381,11 @@ GraphChanges SharedSpaceGraph::setBasePose(int i, const Eigen::Isometry3d& pose)
     if (!edgeBetween(i, j, e))
       continue;
     now.push_back(j);
-    auto it = edges_.find(pairKey(i, j));
-    if (it == edges_.end())
-    {
-      insertEdge(e);
-      ch.added.emplace_back(e.a, e.b);
-    }
-    else
-    {
-      if (std::abs(it->second.weight - e.weight) > WEIGHT_EPS)
-        ch.reweighted.emplace_back(e.a, e.b);
-      it->second = e;
-    }
+    insertEdge(e);
   }
   for (int j : before)
     if (std::find(now.begin(), now.end(), j) == now.end())
-    {
       removeEdge(i, j);
-      ch.removed.emplace_back(std::min(i, j), std::max(i, j));
-    }
-  ++version_;
-  return ch;
 }
 
 GraphChanges SharedSpaceGraph::setObstacles(std::vector<Obstacle> obstacles)

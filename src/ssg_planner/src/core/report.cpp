@@ -54,6 +54,27 @@ void printGraph(std::ostream& out, const SharedSpaceGraph& g)
     out << "    (none)\n";
 }
 
+void printChanges(std::ostream& out, const SharedSpaceGraph& g, const GraphChanges& ch)
+{
+  auto pairs = [&](const char* what, const std::vector<std::pair<int, int>>& v) {
+    for (const auto& [a, b] : v)
+    {
+      const GraphEdge* e = g.edge(a, b);
+      out << fmt("  %s %s -- %s%s\n", what, g.nodes()[a].arm.id.c_str(), g.nodes()[b].arm.id.c_str(),
+                 e ? fmt(" (weight %.3f)", e->weight).c_str() : "");
+    }
+  };
+  pairs("edge added:     ", ch.added);
+  pairs("edge removed:   ", ch.removed);
+  pairs("edge reweighted:", ch.reweighted);
+  for (int i : ch.moved)
+    out << fmt("  arm moved:       %s, reach centre now %s\n", g.nodes()[i].arm.id.c_str(),
+               vec(g.nodes()[i].center).c_str());
+  for (int i : ch.restated)
+    out << fmt("  obstacles:       %s now has %d in its workspace\n", g.nodes()[i].arm.id.c_str(),
+               g.nodes()[i].obstacle_count);
+}
+
 void printSequence(std::ostream& out, const SharedSpaceGraph& g, const Eigen::Vector3d& o_init,
                    const Eigen::Vector3d& o_goal, const ArmSequence& seq, const std::vector<MeetPoint>& mps)
 {

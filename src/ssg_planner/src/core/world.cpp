@@ -1,5 +1,6 @@
 #include "ssg_core/world.h"
 
+#include <algorithm>
 #include <map>
 
 namespace ssg
@@ -32,6 +33,46 @@ std::vector<std::size_t> World::armsOf(std::size_t robot) const
     if (arms_[i].robot == robot)
       out.push_back(i);
   return out;
+}
+
+GraphChanges World::moveBase(std::size_t robot, const Eigen::Isometry3d& base_pose)
+{
+  std::vector<std::pair<int, Eigen::Isometry3d>> moves;
+  for (std::size_t a : armsOf(robot))
+    moves.emplace_back(graph_.find(arms_[a].id), armPose(a, base_pose));
+  return graph_.setBasePoses(moves);
+}
+
+GraphChanges World::apply(const DisturbanceSpec& d)
+{
+  switch (d.action)
+  {
+    case DisturbanceSpec::MOVE_BASE:
+      for (std::size_t r = 0; r < scene_.robots.size(); ++r)
+        if (scene_.robots[r].name == d.target)
+          return moveBase(r, d.pose);
+      throw SceneError("no robot '" + d.target + "'");
+    case DisturbanceSpec::MOVE_OBJECT:
+      object_poses_.at(d.target) = d.pose;
+      return {};
+    case DisturbanceSpec::ADD_OBSTACLE:
+      obstacles_.push_back(Obstacle{d.body->name, d.body->shape, d.body->pose});
+      return graph_.setObstacles(obstacles_);
+    case DisturbanceSpec::REMOVE_OBSTACLE:
+      obstacles_.erase(std::remove_if(obstacles_.begin(), obstacles_.end(),
+                                      [&](const Obstacle& o) { return o.id == d.target; }),
+                       obstacles_.end());
+      return graph_.setObstacles(obstacles_);
+  }
+  return {};
+}
+
+const Eigen::Isometry3d& World::objectPose(const std::string& object) const
+{
+  auto it = object_poses_.find(object);
+  if (it == object_poses_.end())
+    throw SceneError("no object '" + object + "'");
+  return it->second;
 }
 
 World World::load(const std::string& scene_file, const WorldOptions& options)
@@ -126,7 +167,10 @@ World World::load(const std::string& scene_file, const WorldOptions& options)
       w.arms_.push_back(std::move(wa));
     }
   }
-  w.graph_.setObstacles(s.obstacles());
+  w.obstacles_ = s.obstacles();
+  for (const auto& o : s.objects)
+    w.object_poses_[o.name] = o.pose;
+  w.graph_.setObstacles(w.obstacles_);
   w.graph_.build();
   return w;
 }

@@ -27,14 +27,6 @@ bool finite(const geometry_msgs::Point& p)
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
 
-void merge(GraphChanges& into, const GraphChanges& c)
-{
-  into.added.insert(into.added.end(), c.added.begin(), c.added.end());
-  into.removed.insert(into.removed.end(), c.removed.begin(), c.removed.end());
-  into.reweighted.insert(into.reweighted.end(), c.reweighted.begin(), c.reweighted.end());
-  into.moved.insert(into.moved.end(), c.moved.begin(), c.moved.end());
-  into.restated.insert(into.restated.end(), c.restated.begin(), c.restated.end());
-}
 }  // namespace
 
 DssgNode::DssgNode(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -87,8 +79,7 @@ void DssgNode::onTimer(const ros::TimerEvent&)
   std::lock_guard<std::mutex> lock(mutex_);
   const Scene& scene = world_->scene();
   auto& graph = world_->graph();
-  GraphChanges changes;
-  std::vector<GraphEdge> removed;
+  std::vector<std::pair<int, Eigen::Isometry3d>> moves;
   for (std::size_t r = 0; r < scene.robots.size(); ++r)
   {
     const RobotSpec& robot = scene.robots[r];
@@ -112,20 +103,24 @@ void DssgNode::onTimer(const ros::TimerEvent&)
       continue;
     }
     for (std::size_t a : world_->armsOf(r))
-    {
-      const int node = graph.find(world_->arms()[a].id);
-      const auto before = graph.neighbors(node);
-      std::vector<GraphEdge> old_edges;
-      for (int j : before)
-        old_edges.push_back(*graph.edge(node, j));
-      GraphChanges c = graph.setBasePose(node, world_->armPose(a, base));
-      for (const auto& [x, y] : c.removed)
-        for (const auto& e : old_edges)
-          if (e.a == x && e.b == y)
-            removed.push_back(e);
-      merge(changes, c);
-    }
+      moves.emplace_back(graph.find(world_->arms()[a].id), world_->armPose(a, base));
   }
+  if (moves.empty())
+    return;
+  // The edges as they were, for the message's edges_removed.
+  std::vector<GraphEdge> old_edges;
+  for (const auto& m : moves)
+    for (int j : graph.neighbors(m.first))
+      old_edges.push_back(*graph.edge(m.first, j));
+  const GraphChanges changes = graph.setBasePoses(moves);
+  std::vector<GraphEdge> removed;
+  for (const auto& [x, y] : changes.removed)
+    for (const auto& e : old_edges)
+      if (e.a == x && e.b == y)
+      {
+        removed.push_back(e);
+        break;
+      }
   publish(changes, removed);
 }
 
