@@ -78,4 +78,5 @@ if(CATKIN_ENABLE_TESTING)
 
   find_package(rostest REQUIRED)
   add_rostest(test/dssg_node.test)
+  add_rostest(test/dssg_launch.test)
 endif()

@@ -295,3 +295,27 @@ TEST(Graph, BadInput)
   ssg::SharedSpaceGraph gv(o);
   EXPECT_THROW(gv.addArm(arm("a", {0, 0, 0}, 0.3)), std::invalid_argument);
 }
+
+TEST(Graph, MovingSeveralBasesMakesOneVersion)
+{
+  ssg::SharedSpaceGraph g;
+  g.addArm(arm("left", {0, 0.13, 1}, 0.3));   // two arms of one robot, 0.26 m apart
+  g.addArm(arm("right", {0, -0.13, 1}, 0.3));
+  g.addArm(arm("far", {2.0, 0, 1}, 0.3));
+  g.build();
+  const auto v = g.version();
+  // The robot drives to the far arm: both arms move; their shared edge stays.
+  Eigen::Isometry3d l = Eigen::Isometry3d::Identity(), r = Eigen::Isometry3d::Identity();
+  l.translation() = Eigen::Vector3d(1.6, 0.13, 1);
+  r.translation() = Eigen::Vector3d(1.6, -0.13, 1);
+  const auto ch = g.setBasePoses({{0, l}, {1, r}});
+  EXPECT_EQ(g.version(), v + 1);
+  EXPECT_EQ(ch.added, (std::vector<std::pair<int, int>>{{0, 2}, {1, 2}}));
+  EXPECT_TRUE(ch.removed.empty());  // (0, 1) went and came back within the batch: no change
+  EXPECT_TRUE(ch.reweighted.empty());
+  EXPECT_EQ(ch.moved, (std::vector<int>{0, 1}));
+  ASSERT_NE(g.edge(0, 1), nullptr);
+  EXPECT_TRUE(g.edge(0, 1)->shared_center.isApprox(Eigen::Vector3d(1.6, 0, 1), 1e-12));
+  EXPECT_TRUE(g.setBasePoses({{0, l}, {1, r}}).empty());
+  EXPECT_EQ(g.version(), v + 1);
+}

@@ -239,3 +239,30 @@ TEST(Sequence, VoxelMeetPointHasTheMostClearance)
   // The sphere candidate would sit on the obstacle.
   EXPECT_LT(ssg::clearance(g, Eigen::Vector3d(0.25, 0, 0)), 1e-9);
 }
+
+TEST(Sequence, GroceryBaseMoveGivesTheAlternateSequence)
+{
+  auto w = loadScene("grocery_four_arms");
+  const auto& g = w.graph();
+  const auto& task = w.scene().tasks.at(0);
+  auto sequence = [&] {
+    return ids(g, ssg::shortestSequence(g, w.objectPose(task.object).translation(), task.goal.translation(),
+                                        w.searchMethod())
+                      .arms);
+  };
+  EXPECT_EQ(sequence(), (std::vector<std::string>{"fanuc_a/arm", "fanuc_b/arm", "movo/right"}));
+  const auto v = g.version();
+  const auto& move = w.scene().disturbances.at(0);
+  ASSERT_EQ(move.action, ssg::DisturbanceSpec::MOVE_BASE);
+  const auto ch = w.apply(move);
+  EXPECT_EQ(g.version(), v + 1);
+  EXPECT_EQ(ch.moved.size(), 2u);  // both MOVO arms, one version
+  EXPECT_EQ(sequence().size(), 2u);
+  EXPECT_EQ(sequence().front(), "fanuc_a/arm");
+  // The obstacle that falls in later reweights without changing the topology.
+  const auto edges = g.edgeCount();
+  const auto ch2 = w.apply(w.scene().disturbances.at(1));
+  EXPECT_EQ(g.edgeCount(), edges);
+  EXPECT_FALSE(ch2.reweighted.empty());
+  EXPECT_TRUE(ch2.added.empty() && ch2.removed.empty());
+}

@@ -1,0 +1,24 @@
+<launch>
+  <!-- The D-SSG of a scene: the scene's static bodies published as obstacles (until
+       perception exists), the dssg_node, and RViz with gui:=true.
+       roslaunch launch/dssg.launch scene:=$(pwd)/config/scenes/planar_6arm.yaml gui:=true -->
+  <arg name="scene" doc="absolute path of the scene file"/>
+  <arg name="robots_dir" default="" doc="robot models; empty: config/robots next to the scene"/>
+  <arg name="gui" default="false" doc="start RViz"/>
+  <arg name="update_rate" default="10.0" doc="how often mobile bases are looked up in tf [Hz]"/>
+  <arg name="obstacles_from_scene" default="true" doc="publish the scene's bodies on obstacles"/>
+
+  <node if="$(arg obstacles_from_scene)" pkg="ssg_planner" type="scene_obstacles_node" name="scene_obstacles"
+        output="screen">
+    <param name="scene" value="$(arg scene)"/>
+    <param name="robots_dir" value="$(arg robots_dir)"/>
+  </node>
+
+  <node pkg="ssg_planner" type="dssg_node" name="dssg" output="screen">
+    <param name="scene" value="$(arg scene)"/>
+    <param name="robots_dir" value="$(arg robots_dir)"/>
+    <param name="update_rate" value="$(arg update_rate)"/>
+  </node>
+
+  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../config/ssg.rviz"/>
+</launch>
