@@ -76,6 +76,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_conversions test/test_conversions.cpp)
   target_link_libraries(test_conversions ssg_ros gtest_main)
 
+  # roslaunch_add_file_check needs the launch file inside a package; the top-level
+  # launch/ files are run for real by the rostests below instead.
   find_package(rostest REQUIRED)
   add_rostest(test/dssg_node.test)
   add_rostest(test/dssg_launch.test)
