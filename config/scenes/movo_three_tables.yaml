@@ -1,8 +1,9 @@
 # Thesis chapter 4 (Fig. 4.6): the MOVO among three tables with cylinders and boxes
-# (clutter). Weights count the obstacles in each arm's workspace (Def. 4.2.5).
+# (clutter). The reach is the sampled voxel volume and the weights the obstacle volume
+# in each arm's workspace (the thesis's future work: volume, not count).
 name: movo_three_tables
 frame: world
-graph: {reach_model: sphere, weight: obstacle_count}
+graph: {reach_model: volume, weight: obstacle_volume, voxel_size: 0.05, samples: 200000}
 robots:
   - name: movo
     model: movo

@@ -210,6 +210,9 @@ TEST(Scene, BadYamlAndMissingFile)
   EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
   EXPECT_NE(e.find("line "), std::string::npos) << e;
   EXPECT_THROW(ssg::loadScene("/nonexistent/scene.yaml"), SceneError);
+  // A key that is not a string.
+  const std::string k = loadError(std::string(VALID) + "[1, 2]: 3\n");
+  EXPECT_NE(k.find("line "), std::string::npos) << k;
 }
 
 TEST(Scene, ModelLevelErrorsNameTheKey)

@@ -262,7 +262,23 @@ std::string robotsDirFor(const std::string& scene_file, const std::string& robot
   return ec ? dir.lexically_normal().string() : resolved.string();
 }
 
+static Scene parseScene(const std::string& file, const std::string& robots_dir_arg);
+
 Scene loadScene(const std::string& file, const std::string& robots_dir_arg)
+{
+  try
+  {
+    return parseScene(file, robots_dir_arg);
+  }
+  catch (const YAML::Exception& e)
+  {
+    // A node that is not what its reader expected (a list as a key, say).
+    throw SceneError(file + ": line " + std::to_string(e.mark.line + 1) + ", column " +
+                     std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+}
+
+static Scene parseScene(const std::string& file, const std::string& robots_dir_arg)
 {
   Reader r(file);
   YAML::Node root;

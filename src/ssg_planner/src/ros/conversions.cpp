@@ -3,6 +3,7 @@
 #include <shape_msgs/SolidPrimitive.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace ssg
@@ -107,18 +108,18 @@ ssg_msgs::SharedSpaceGraph toMsg(const SharedSpaceGraph& g, const GraphChanges& 
     m.nodes.push_back(a);
   }
   const auto edges = g.edges();
-  auto indexOf = [&](int a, int b) {
-    for (std::size_t i = 0; i < edges.size(); ++i)
-      if (edges[i].a == a && edges[i].b == b)
-        return static_cast<std::uint32_t>(i);
-    return static_cast<std::uint32_t>(edges.size());
-  };
+  std::map<std::pair<int, int>, std::uint32_t> index;
   for (const auto& e : edges)
+  {
+    index[{e.a, e.b}] = static_cast<std::uint32_t>(m.edges.size());
     m.edges.push_back(toMsg(e));
-  for (const auto& [a, b] : changes.added)
-    m.edges_added.push_back(indexOf(a, b));
-  for (const auto& [a, b] : changes.reweighted)
-    m.edges_reweighted.push_back(indexOf(a, b));
+  }
+  for (const auto& p : changes.added)
+    if (auto it = index.find(p); it != index.end())
+      m.edges_added.push_back(it->second);
+  for (const auto& p : changes.reweighted)
+    if (auto it = index.find(p); it != index.end())
+      m.edges_reweighted.push_back(it->second);
   for (const auto& e : removed)
     m.edges_removed.push_back(toMsg(e));
   return m;
