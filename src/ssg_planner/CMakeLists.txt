@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp ssg_msgs std_msgs geometry_msgs shape_msgs visualization_msgs tf2 tf2_ros kdl_parser)
+  geometry_msgs kdl_parser roscpp shape_msgs ssg_msgs std_msgs tf2 tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
@@ -18,29 +18,30 @@ find_package(yaml-cpp REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ssg_core
-  CATKIN_DEPENDS roscpp ssg_msgs std_msgs geometry_msgs shape_msgs visualization_msgs tf2 tf2_ros kdl_parser
+  CATKIN_DEPENDS geometry_msgs kdl_parser roscpp shape_msgs ssg_msgs std_msgs tf2 tf2_ros visualization_msgs
   DEPENDS EIGEN3 orocos_kdl urdfdom
 )
 
 # ---- ssg_core: the algorithms, with no ROS include -------------------------------
+include_directories(include)
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS}
+  ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+
+# ssg_core links no ROS library but kdl_parser (plain C++ on urdfdom and KDL).
 add_library(ssg_core
   src/core/geometry.cpp
-  src/core/scene.cpp
-  src/core/robot_model.cpp
-  src/core/reach.cpp
   src/core/graph.cpp
+  src/core/reach.cpp
+  src/core/report.cpp
+  src/core/robot_model.cpp
+  src/core/scene.cpp
   src/core/sequence.cpp
   src/core/world.cpp
-  src/core/report.cpp
 )
-target_include_directories(ssg_core PUBLIC include ${EIGEN3_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS}
-  ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(ssg_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES} ${kdl_parser_LIBRARIES} yaml-cpp)
-target_compile_options(ssg_core PRIVATE -DSSG_CORE_NO_ROS)
 
 # ---- ROS layer --------------------------------------------------------------------
 add_library(ssg_ros src/ros/conversions.cpp src/ros/dssg_node.cpp src/ros/markers.cpp)
-target_include_directories(ssg_ros PUBLIC include ${catkin_INCLUDE_DIRS})
 target_link_libraries(ssg_ros ssg_core ${catkin_LIBRARIES})
 add_dependencies(ssg_ros ${catkin_EXPORTED_TARGETS})
 
@@ -57,7 +58,7 @@ target_link_libraries(ssg_graph ssg_core)
 add_executable(bench_graph bench/bench_graph.cpp)
 target_link_libraries(bench_graph ssg_core)
 
-install(TARGETS ssg_core ssg_ros dssg_node scene_obstacles_node ssg_graph bench_graph
+install(TARGETS bench_graph dssg_node scene_obstacles_node ssg_core ssg_graph ssg_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
