@@ -14,21 +14,26 @@ find_package(Eigen3 REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
+find_package(ompl REQUIRED)
+find_package(NLopt REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ssg_core
   CATKIN_DEPENDS geometry_msgs kdl_parser roscpp shape_msgs ssg_msgs std_msgs tf2 tf2_ros visualization_msgs
-  DEPENDS EIGEN3 orocos_kdl urdfdom
+  DEPENDS EIGEN3 orocos_kdl urdfdom OCTOMAP
 )
 
 # ---- ssg_core: the algorithms, with no ROS include -------------------------------
 include_directories(include)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS}
-  ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+  ${urdfdom_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR} ${OCTOMAP_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 
 # ssg_core links no ROS library but kdl_parser (plain C++ on urdfdom and KDL).
 add_library(ssg_core
+  src/core/collision_fcl.cpp
   src/core/geometry.cpp
   src/core/graph.cpp
   src/core/reach.cpp
@@ -38,7 +43,8 @@ add_library(ssg_core
   src/core/sequence.cpp
   src/core/world.cpp
 )
-target_link_libraries(ssg_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES} ${kdl_parser_LIBRARIES} yaml-cpp)
+target_link_libraries(ssg_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES} ${kdl_parser_LIBRARIES} yaml-cpp
+  fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES} NLopt::nlopt)
 
 # ---- ROS layer --------------------------------------------------------------------
 add_library(ssg_ros src/ros/conversions.cpp src/ros/dssg_node.cpp src/ros/markers.cpp)
@@ -68,7 +74,7 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   get_filename_component(SSG_PKG_DIR ${CMAKE_CURRENT_SOURCE_DIR} REALPATH)
   get_filename_component(SSG_TOP ${SSG_PKG_DIR}/../.. ABSOLUTE)
-  foreach(t test_scene test_robot_model test_reach test_graph test_sequence)
+  foreach(t test_scene test_robot_model test_reach test_graph test_sequence test_collision)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_link_libraries(${t} ssg_core gtest_main)
     target_compile_definitions(${t} PRIVATE SSG_TOP="${SSG_TOP}"

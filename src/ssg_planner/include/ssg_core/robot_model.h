@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <kdl/chain.hpp>
 #include <kdl/tree.hpp>
+#include <urdf_model/model.h>
+#include <urdf_world/types.h>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -73,6 +75,9 @@ public:
   const std::string& name() const { return name_; }
   const std::string& rootLink() const { return root_link_; }
   const std::string& urdf() const { return urdf_; }
+  /// The parsed URDF (links with their collision geometry).
+  const urdf::ModelInterface& urdfModel() const { return *model_; }
+  const KDL::Tree& tree() const { return tree_; }
   bool hasLink(const std::string& link) const;
   bool hasJoint(const std::string& joint) const;
 
@@ -84,6 +89,7 @@ public:
 private:
   std::string urdf_, name_, root_link_;
   KDL::Tree tree_;
+  urdf::ModelInterfaceSharedPtr model_;
   std::map<std::string, JointLimits> limits_;
 };
 }  // namespace ssg

@@ -122,7 +122,8 @@ bool ArmModel::withinLimits(const std::vector<double>& q, double tol) const
 
 RobotModel::RobotModel(const std::string& urdf_xml) : urdf_(urdf_xml)
 {
-  urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(urdf_xml);
+  model_ = urdf::parseURDF(urdf_xml);
+  const urdf::ModelInterfaceSharedPtr& model = model_;
   if (!model)
     throw ModelError("the URDF does not parse");
   if (!kdl_parser::treeFromUrdfModel(*model, tree_))

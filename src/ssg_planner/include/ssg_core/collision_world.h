@@ -1,0 +1,107 @@
+#pragma once
+/// @file collision_world.h
+/// The collision world on FCL: every arm link as the primitive shapes of its URDF
+/// collision model, the robots' bodies, static obstacles, an OctoMap octree, objects
+/// held by grippers, and allowed-collision pairs. Poses in the world frame [m].
+
+#include <Eigen/Geometry>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ssg_core/geometry.h"
+#include "ssg_core/robot_model.h"
+
+namespace octomap
+{
+class OcTree;
+}
+
+namespace ssg
+{
+/// Collision checking of the arms against each other, themselves and the world.
+/// Every collision element has an owner name: "<robot>/<link>" for robot links,
+/// "obstacle/<id>" for obstacles, "object/<id>" for objects (free or held), "octree".
+class CollisionWorld
+{
+public:
+  struct Options
+  {
+    int acm_samples = 300;             ///< random configurations for the always-colliding test
+    double always_fraction = 0.95;     ///< pairs colliding in this share of them are allowed
+    std::uint64_t seed = 1;
+  };
+
+  CollisionWorld();
+  explicit CollisionWorld(Options options);
+  ~CollisionWorld();
+  CollisionWorld(const CollisionWorld&) = delete;
+  CollisionWorld& operator=(const CollisionWorld&) = delete;
+
+  /// Adds a robot: its links' collision shapes, with the joints outside @p arms at
+  /// @p joints (others 0), its base at @p base_pose. Pairs of adjacent links and pairs
+  /// that collide in nearly every configuration are allowed. @return the robot index.
+  int addRobot(const std::string& name, std::shared_ptr<const RobotModel> model, const Eigen::Isometry3d& base_pose,
+               const std::map<std::string, double>& joints,
+               const std::vector<std::pair<std::string, std::shared_ptr<const ArmModel>>>& arms);
+  /// Index of an arm by its id (the name given to addRobot), -1 if none.
+  int arm(const std::string& id) const;
+  std::size_t armCount() const;
+  const ArmModel& armModel(int arm) const;
+  /// The arm's root link in the world [m].
+  const Eigen::Isometry3d& armBase(int arm) const;
+
+  void setBasePose(int robot, const Eigen::Isometry3d& base_pose);
+  void setConfiguration(int arm, const std::vector<double>& q);
+  const std::vector<double>& configuration(int arm) const;
+  /// Pose of the arm's tip (tool point) in the world at @p q.
+  Eigen::Isometry3d toolPose(int arm, const std::vector<double>& q) const;
+
+  void addObstacle(const Obstacle& obstacle);
+  bool removeObstacle(const std::string& id);
+  void clearObstacles();
+  /// A free object (something to pick): an obstacle named "object/<id>".
+  void addObject(const Obstacle& object);
+  bool removeObject(const std::string& id);
+  /// Occupied voxels of @p tree are obstacles; nullptr removes the octree.
+  void setOctree(std::shared_ptr<const octomap::OcTree> tree);
+
+  /// The arm holds object @p id (removed from the free objects if it was one) at
+  /// @p object_in_tool, the object's pose in the tip frame. Contacts between the object
+  /// and the links of the arm beyond its last joint are allowed.
+  void attach(int arm, const std::string& id, const Shape& shape, const Eigen::Isometry3d& object_in_tool);
+  /// Lets the arm's held object go; @return its pose in the world (an object again
+  /// when @p keep_as_object).
+  Eigen::Isometry3d detach(int arm, bool keep_as_object = true);
+  bool holding(int arm) const;
+
+  /// Allows (or forbids again) contacts between two owners, e.g. a gripper link and
+  /// "object/<id>" while it grasps.
+  void allow(const std::string& owner_a, const std::string& owner_b, bool allowed = true);
+  bool allowed(const std::string& owner_a, const std::string& owner_b) const;
+  /// The links of an arm beyond its last joint (its gripper), as owner names.
+  std::vector<std::string> gripperOwners(int arm) const;
+
+  /// True when arm @p arm at @p q (others where they are) touches anything not allowed.
+  bool inCollision(int arm, const std::vector<double>& q) const;
+  /// True when the current state of every arm has a contact that is not allowed.
+  bool inCollision() const;
+  /// Colliding owner pairs of arm @p arm at @p q, for messages and tests.
+  std::vector<std::pair<std::string, std::string>> contacts(int arm, const std::vector<double>& q) const;
+  /// Least distance from arm @p arm at @p q (links and held object) to everything it may
+  /// not touch [m]; 0 when in contact.
+  double clearance(int arm, const std::vector<double>& q) const;
+  /// Least distance from the point @p p to any obstacle, object, octree or robot link [m].
+  double pointClearance(const Eigen::Vector3d& p) const;
+
+  /// Collision pairs tested so far (for benchmarks).
+  std::size_t checks() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+}  // namespace ssg

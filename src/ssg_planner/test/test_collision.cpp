@@ -1,0 +1,153 @@
+// The FCL collision world: arms, bodies, obstacles, octree, held objects, allowed pairs.
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <random>
+
+#include "ssg_core/collision_world.h"
+#include "test_helpers.h"
+
+namespace
+{
+std::shared_ptr<const ssg::RobotModel> model(const std::string& name, const std::map<std::string, std::string>& args = {})
+{
+  return std::make_shared<ssg::RobotModel>(
+      ssg::expandXacro(ssg_test::robotsDir() + "/" + name + ".urdf.xacro", args));
+}
+
+Eigen::Isometry3d at(double x, double y, double z, double yaw = 0.0)
+{
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(x, y, z);
+  t.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return t;
+}
+
+ssg::Obstacle sphere(const std::string& id, const Eigen::Vector3d& p, double r)
+{
+  ssg::Obstacle o;
+  o.id = id;
+  o.shape.type = ssg::Shape::SPHERE;
+  o.shape.dimensions = {r};
+  o.pose.translation() = p;
+  return o;
+}
+
+/// Two single-link planar arms (0.3 m, capsule radius 0.02) facing each other.
+struct PlanarPair : ::testing::Test
+{
+  ssg::CollisionWorld world;
+  int a = -1, b = -1;
+  void SetUp() override
+  {
+    auto m = model("planar_arm", {{"links", "0.3"}});
+    world.addRobot("r1", m, at(0, 0, 0), {}, {{"r1/arm", std::make_shared<ssg::ArmModel>(m->arm("base_link", "tool_link"))}});
+    world.addRobot("r2", m, at(0.5, 0, 0, M_PI), {},
+                   {{"r2/arm", std::make_shared<ssg::ArmModel>(m->arm("base_link", "tool_link"))}});
+    a = world.arm("r1/arm");
+    b = world.arm("r2/arm");
+  }
+};
+}  // namespace
+
+TEST_F(PlanarPair, ArmsCollideOnlyWhenTheyOverlap)
+{
+  EXPECT_FALSE(world.inCollision(a, {M_PI / 2}));  // r2 points at r1 (q = 0) but ends 0.2 m from it
+  EXPECT_TRUE(world.inCollision(a, {0.0}));        // tips overlap: 0.3 + 0.3 > 0.5
+  const auto c = world.contacts(a, {0.0});
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c[0].first, "r1/link_1");
+  EXPECT_EQ(c[0].second, "r2/link_1");
+  world.setConfiguration(b, {M_PI / 2});
+  EXPECT_FALSE(world.inCollision(a, {0.0}));
+  EXPECT_FALSE(world.inCollision());
+}
+
+TEST_F(PlanarPair, ObstaclesAndClearance)
+{
+  world.setConfiguration(b, {M_PI / 2});
+  world.addObstacle(sphere("ball", {0.15, 0.1, 0.0}, 0.05));
+  EXPECT_FALSE(world.inCollision(a, {0.0}));
+  // The link is a capsule of radius 0.02 along x: 0.1 - 0.02 - 0.05 = 0.03 from the ball.
+  EXPECT_NEAR(world.clearance(a, {0.0}), 0.03, 1e-4);
+  EXPECT_TRUE(world.inCollision(a, {std::atan2(0.1, 0.15)}));
+  EXPECT_NEAR(world.pointClearance(Eigen::Vector3d(0.15, 0.3, 0.0)), 0.15, 1e-3);
+  EXPECT_TRUE(world.removeObstacle("ball"));
+  EXPECT_FALSE(world.inCollision(a, {std::atan2(0.1, 0.15)}));
+}
+
+TEST_F(PlanarPair, HeldObjectMovesWithTheGripper)
+{
+  world.setConfiguration(b, {M_PI / 2});
+  ssg::Shape puck;
+  puck.type = ssg::Shape::CYLINDER;
+  puck.dimensions = {0.03, 0.04};
+  world.addObject({"puck", puck, at(0.3, 0, 0)});
+  EXPECT_TRUE(world.inCollision(a, {0.0}));  // the free puck is an obstacle to the link
+  world.attach(a, "puck", puck, Eigen::Isometry3d::Identity());
+  EXPECT_TRUE(world.holding(a));
+  EXPECT_FALSE(world.inCollision(a, {0.0}));  // held: the link may touch it
+  world.addObstacle(sphere("post", {0.0, 0.3, 0.0}, 0.02));
+  EXPECT_TRUE(world.inCollision(a, {M_PI / 2}));  // the puck at the tip hits the post
+  world.setConfiguration(a, {-M_PI / 2});
+  const Eigen::Isometry3d put = world.detach(a);
+  EXPECT_TRUE(put.translation().isApprox(Eigen::Vector3d(0, -0.3, 0), 1e-9));
+  EXPECT_FALSE(world.holding(a));
+  EXPECT_TRUE(world.inCollision(a, {-M_PI / 2}));  // a free object again
+}
+
+TEST_F(PlanarPair, OctreeVoxelsAreObstacles)
+{
+  world.setConfiguration(b, {M_PI / 2});
+  auto tree = std::make_shared<octomap::OcTree>(0.02);
+  for (double x = 0.10; x <= 0.16; x += 0.01)
+    for (double y = 0.05; y <= 0.11; y += 0.01)
+      tree->updateNode(octomap::point3d(x, y, 0.0), true);
+  world.setOctree(tree);
+  EXPECT_TRUE(world.inCollision(a, {std::atan2(0.08, 0.13)}));
+  EXPECT_FALSE(world.inCollision(a, {-M_PI / 2}));
+  world.setOctree(nullptr);
+  EXPECT_FALSE(world.inCollision(a, {std::atan2(0.08, 0.13)}));
+}
+
+TEST(Collision, MovoHomeIsFreeAndArmsCanHitEachOther)
+{
+  auto m = model("movo");
+  ssg::CollisionWorld world;
+  const std::map<std::string, double> joints = {{"linear_joint", 0.35}};
+  world.addRobot("movo", m, at(0, 0, 0), joints,
+                 {{"movo/right", std::make_shared<ssg::ArmModel>(m->arm("right_base_link", "right_ee_link"))},
+                  {"movo/left", std::make_shared<ssg::ArmModel>(m->arm("left_base_link", "left_ee_link"))}});
+  const int r = world.arm("movo/right"), l = world.arm("movo/left");
+  const std::vector<double> right_home = {-1.5, -0.2, -0.15, -2.0, 2.0, -1.24, -1.1};
+  const std::vector<double> left_home = {1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1};
+  world.setConfiguration(r, right_home);
+  world.setConfiguration(l, left_home);
+  for (const auto& [x, y] : world.contacts(r, right_home))
+    ADD_FAILURE() << "home contact " << x << " - " << y;
+  for (const auto& [x, y] : world.contacts(l, left_home))
+    ADD_FAILURE() << "home contact " << x << " - " << y;
+  EXPECT_FALSE(world.inCollision());
+  EXPECT_GT(world.clearance(r, right_home), 0.0);
+  // Adjacent links may touch; the gripper links are the arm's last links.
+  EXPECT_TRUE(world.allowed("movo/left_shoulder_link", "movo/left_arm_half_1_link"));
+  const auto grip = world.gripperOwners(l);
+  EXPECT_NE(std::find(grip.begin(), grip.end(), "movo/left_gripper_base_link"), grip.end());
+  // Some configurations of the left arm reach into the right arm at home.
+  world.setConfiguration(r, right_home);
+  std::mt19937_64 rng(3);
+  int crossing = 0;
+  for (int n = 0; n < 3000 && crossing == 0; ++n)
+  {
+    std::vector<double> q;
+    for (const auto& lim : world.armModel(l).limits())
+      q.push_back(std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng));
+    for (const auto& [x, y] : world.contacts(l, q))
+      crossing += (x.rfind("movo/left", 0) == 0 && y.rfind("movo/right", 0) == 0) ||
+                  (y.rfind("movo/left", 0) == 0 && x.rfind("movo/right", 0) == 0);
+  }
+  EXPECT_GT(crossing, 0);
+  // The tool point of the straight arm is 1.166 m from its base.
+  EXPECT_NEAR((world.toolPose(l, std::vector<double>(7, 0.0)).translation() - world.armBase(l).translation()).norm(),
+              1.166, 1e-3);
+}
