@@ -34,6 +34,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${orocos
 # ssg_core links no ROS library but kdl_parser (plain C++ on urdfdom and KDL).
 add_library(ssg_core
   src/core/collision_fcl.cpp
+  src/core/ompl/arm_planner.cpp
   src/core/geometry.cpp
   src/core/graph.cpp
   src/core/reach.cpp
@@ -74,7 +75,7 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   get_filename_component(SSG_PKG_DIR ${CMAKE_CURRENT_SOURCE_DIR} REALPATH)
   get_filename_component(SSG_TOP ${SSG_PKG_DIR}/../.. ABSOLUTE)
-  foreach(t test_scene test_robot_model test_reach test_graph test_sequence test_collision)
+  foreach(t test_scene test_robot_model test_reach test_graph test_sequence test_collision test_arm_planner)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_link_libraries(${t} ssg_core gtest_main)
     target_compile_definitions(${t} PRIVATE SSG_TOP="${SSG_TOP}"

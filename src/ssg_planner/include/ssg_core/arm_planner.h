@@ -1,0 +1,105 @@
+#pragma once
+/// @file arm_planner.h
+/// One arm's motion planning on OMPL in its joint space, validity from the FCL
+/// collision world (self, environment, the other arms where they are), inverse
+/// kinematics with KDL, path simplification and time parameterisation.
+/// Angles in rad, times in s, poses in the world frame [m].
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ssg_core/collision_world.h"
+
+namespace ssg
+{
+/// A time-stamped joint trajectory of one arm.
+struct Trajectory
+{
+  std::vector<std::string> joint_names;
+  std::vector<double> t;                  ///< from the start of the trajectory [s]
+  std::vector<std::vector<double>> q;     ///< one configuration per time [rad or m]
+  double duration() const { return t.empty() ? 0.0 : t.back(); }
+};
+
+struct PlanOptions
+{
+  enum Planner
+  {
+    RRT_CONNECT,  ///< the default
+    RRT_STAR      ///< the thesis's planner; runs for the whole time limit
+  };
+  Planner planner = RRT_CONNECT;
+  double time_limit = 1.0;           ///< [s]
+  std::uint64_t seed = 1;            ///< seeds the sampler, the planner and the simplifier
+  bool simplify = true;
+  double resolution = 0.02;          ///< largest joint step between checked states [rad]
+  double acceleration = 1.0;         ///< joint acceleration limit [rad/s^2]
+  double sample_period = 0.05;       ///< time between trajectory points [s]
+};
+
+enum class PlanCode
+{
+  SUCCESS,
+  INVALID_INPUT,        ///< wrong size, NaN, outside the limits
+  START_IN_COLLISION,
+  GOAL_IN_COLLISION,
+  NO_IK_SOLUTION,
+  TIMED_OUT
+};
+const char* planCodeName(PlanCode c);
+
+struct PlanResult
+{
+  PlanCode code = PlanCode::INVALID_INPUT;
+  std::string message;                       ///< readable reason
+  std::vector<std::vector<double>> path;     ///< waypoints from start to goal
+  Trajectory trajectory;
+  double planning_time = 0.0;                ///< [s]
+  bool ok() const { return code == PlanCode::SUCCESS; }
+};
+
+/// What a pose goal constrains.
+struct IkOptions
+{
+  bool orientation = true;             ///< false: position only
+  /// When set, only this tool-frame axis must point along the goal's same axis: the
+  /// rotation about it is free (sampled on restarts).
+  bool free_roll = false;
+  Eigen::Vector3d roll_axis = Eigen::Vector3d::UnitZ();
+  double position_tolerance = 1e-3;    ///< [m]
+  double angle_tolerance = 1e-2;       ///< [rad]
+  int restarts = 30;                   ///< random seeds within the limits
+  bool collision_free = true;          ///< reject solutions in collision
+  std::uint64_t seed = 1;
+};
+
+class ArmPlanner
+{
+public:
+  /// Plans for arm @p arm of @p world; the world is consulted, never changed.
+  ArmPlanner(const CollisionWorld& world, int arm);
+
+  /// Collision-free joint path from @p start to @p goal, simplified and timed.
+  PlanResult plan(const std::vector<double>& start, const std::vector<double>& goal,
+                  const PlanOptions& options) const;
+  /// Plans to a tool pose (world frame): IK near @p start, then plan().
+  PlanResult planToPose(const std::vector<double>& start, const Eigen::Isometry3d& goal, const PlanOptions& options,
+                        const IkOptions& ik) const;
+  /// A configuration whose tool pose is @p goal (world frame), within the limits, the
+  /// one nearest @p reference among the solutions found. @return false when none.
+  bool ik(const Eigen::Isometry3d& goal, const std::vector<double>& reference, const IkOptions& options,
+          std::vector<double>& q) const;
+  /// True when @p q is within the limits and collision-free.
+  bool valid(const std::vector<double>& q) const;
+  /// Times a joint path: straight segments with a trapezoidal speed profile each,
+  /// within the URDF velocity limits and @p acceleration, sampled every @p period.
+  Trajectory timeParameterize(const std::vector<std::vector<double>>& path, double acceleration,
+                              double period) const;
+
+private:
+  const CollisionWorld& world_;
+  int arm_;
+};
+}  // namespace ssg

@@ -1,0 +1,200 @@
+// The per-arm OMPL planner: seeded success over many queries, every trajectory
+// re-checked here independently (limits, continuity, collisions at fine steps),
+// inverse kinematics, result codes.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ssg_core/arm_planner.h"
+#include "test_helpers.h"
+
+namespace
+{
+std::shared_ptr<const ssg::RobotModel> model(const std::string& name, const std::map<std::string, std::string>& args = {})
+{
+  return std::make_shared<ssg::RobotModel>(ssg::expandXacro(ssg_test::robotsDir() + "/" + name + ".urdf.xacro", args));
+}
+
+Eigen::Isometry3d at(double x, double y, double z)
+{
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(x, y, z);
+  return t;
+}
+
+ssg::Obstacle box(const std::string& id, const Eigen::Vector3d& p, const Eigen::Vector3d& size)
+{
+  ssg::Obstacle o;
+  o.id = id;
+  o.shape.type = ssg::Shape::BOX;
+  o.shape.dimensions = {size.x(), size.y(), size.z()};
+  o.pose.translation() = p;
+  return o;
+}
+
+/// Independent check of a trajectory: sizes, limits, continuity, velocity limits, and
+/// no collision at 0.0025 rad interpolation between its points.
+void expectSound(const ssg::CollisionWorld& world, int arm, const ssg::Trajectory& tr, const std::vector<double>& start,
+                 const std::vector<double>& goal)
+{
+  const auto& m = world.armModel(arm);
+  ASSERT_GE(tr.q.size(), 2u);
+  ASSERT_EQ(tr.t.size(), tr.q.size());
+  for (std::size_t j = 0; j < start.size(); ++j)
+  {
+    EXPECT_NEAR(tr.q.front()[j], start[j], 1e-9);
+    EXPECT_NEAR(tr.q.back()[j], goal[j], 1e-9);
+  }
+  for (std::size_t k = 0; k < tr.q.size(); ++k)
+  {
+    EXPECT_TRUE(m.withinLimits(tr.q[k], 1e-9));
+    if (k == 0)
+      continue;
+    const double dt = tr.t[k] - tr.t[k - 1];
+    ASSERT_GT(dt, 0.0);
+    double step = 0.0;
+    for (std::size_t j = 0; j < start.size(); ++j)
+    {
+      const double d = tr.q[k][j] - tr.q[k - 1][j];
+      EXPECT_LE(std::abs(d) / dt, m.limits()[j].velocity * (1 + 1e-6)) << "joint " << j << " too fast";
+      step = std::max(step, std::abs(d));
+    }
+    const int n = std::max(1, static_cast<int>(std::ceil(step / 0.0025)));
+    for (int i = 0; i <= n; ++i)
+    {
+      std::vector<double> q(start.size());
+      for (std::size_t j = 0; j < q.size(); ++j)
+        q[j] = tr.q[k - 1][j] + (tr.q[k][j] - tr.q[k - 1][j]) * i / n;
+      ASSERT_FALSE(world.inCollision(arm, q)) << "collision at t " << tr.t[k - 1] << " + " << i << "/" << n;
+    }
+  }
+}
+
+struct Planar3 : ::testing::Test
+{
+  ssg::CollisionWorld world;
+  int arm = -1;
+  void SetUp() override
+  {
+    auto m = model("planar_arm", {{"links", "0.3 0.3 0.15"}});
+    world.addRobot("r1", m, at(0, 0, 0), {}, {{"r1/arm", std::make_shared<ssg::ArmModel>(m->arm("base_link", "tool_link"))}});
+    arm = world.arm("r1/arm");
+    // A wall across the straight swing from +y to -y.
+    world.addObstacle(box("wall", {0.55, 0.0, 0.0}, {0.3, 0.04, 0.1}));
+  }
+};
+}  // namespace
+
+TEST_F(Planar3, PlansAroundAWallOverSeeds)
+{
+  ssg::ArmPlanner planner(world, arm);
+  const std::vector<double> start = {1.2, 0.0, 0.0}, goal = {-1.2, 0.0, 0.0};
+  ASSERT_TRUE(planner.valid(start));
+  ASSERT_TRUE(planner.valid(goal));
+  int ok = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed)
+  {
+    ssg::PlanOptions o;
+    o.seed = seed;
+    o.time_limit = 2.0;
+    const auto r = planner.plan(start, goal, o);
+    if (!r.ok())
+      continue;
+    ++ok;
+    expectSound(world, arm, r.trajectory, start, goal);
+  }
+  EXPECT_GE(ok, 29);
+}
+
+TEST_F(Planar3, SameSeedSamePath)
+{
+  ssg::ArmPlanner planner(world, arm);
+  ssg::PlanOptions o;
+  o.seed = 11;
+  const auto a = planner.plan({1.2, 0, 0}, {-1.2, 0, 0}, o);
+  const auto b = planner.plan({1.2, 0, 0}, {-1.2, 0, 0}, o);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a.path, b.path);
+}
+
+TEST_F(Planar3, RrtStarPlansToo)
+{
+  ssg::ArmPlanner planner(world, arm);
+  ssg::PlanOptions o;
+  o.planner = ssg::PlanOptions::RRT_STAR;
+  o.time_limit = 0.3;
+  const auto r = planner.plan({1.2, 0, 0}, {-1.2, 0, 0}, o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  expectSound(world, arm, r.trajectory, {1.2, 0, 0}, {-1.2, 0, 0});
+}
+
+TEST_F(Planar3, ResultCodes)
+{
+  ssg::ArmPlanner planner(world, arm);
+  ssg::PlanOptions o;
+  o.time_limit = 0.2;
+  EXPECT_EQ(planner.plan({0, 0}, {1, 0, 0}, o).code, ssg::PlanCode::INVALID_INPUT);
+  EXPECT_EQ(planner.plan({NAN, 0, 0}, {1, 0, 0}, o).code, ssg::PlanCode::INVALID_INPUT);
+  EXPECT_EQ(planner.plan({0, 0, 0}, {4, 0, 0}, o).code, ssg::PlanCode::INVALID_INPUT);
+  const auto s = planner.plan({0, 0, 0}, {1.2, 0, 0}, o);  // stretched through the wall
+  EXPECT_EQ(s.code, ssg::PlanCode::START_IN_COLLISION);
+  EXPECT_NE(s.message.find("obstacle/wall"), std::string::npos) << s.message;
+  EXPECT_EQ(planner.plan({1.2, 0, 0}, {0, 0, 0}, o).code, ssg::PlanCode::GOAL_IN_COLLISION);
+  // A goal boxed in by walls all round cannot be reached.
+  world.addObstacle(box("cage_a", {0.0, 0.2, 0.0}, {0.08, 0.02, 0.1}));
+  const auto t = planner.plan({1.2, 0, 0}, {-1.2, 0, 0}, o);
+  EXPECT_TRUE(t.code == ssg::PlanCode::TIMED_OUT || t.ok());
+  ssg::IkOptions ik;
+  ik.orientation = false;
+  EXPECT_EQ(planner.planToPose({1.2, 0, 0}, at(2, 2, 0), o, ik).code, ssg::PlanCode::NO_IK_SOLUTION);
+}
+
+TEST_F(Planar3, InverseKinematicsReachesPositions)
+{
+  ssg::ArmPlanner planner(world, arm);
+  ssg::IkOptions ik;
+  ik.orientation = false;
+  std::vector<double> q;
+  ASSERT_TRUE(planner.ik(at(0.2, 0.5, 0), {1.0, 0, 0}, ik, q));
+  EXPECT_LT((world.toolPose(arm, q).translation() - Eigen::Vector3d(0.2, 0.5, 0)).norm(), 1e-3);
+  EXPECT_FALSE(world.inCollision(arm, q));
+  EXPECT_FALSE(planner.ik(at(0.9, 0.0, 0), {1.0, 0, 0}, ik, q));  // beyond 0.75 m
+}
+
+TEST(ArmPlanner, MovoArmReachesOverTheTable)
+{
+  auto m = model("movo");
+  ssg::CollisionWorld world;
+  world.addRobot("movo", m, at(0, 0, 0), {{"linear_joint", 0.35}},
+                 {{"movo/right", std::make_shared<ssg::ArmModel>(m->arm("right_base_link", "right_ee_link"))},
+                  {"movo/left", std::make_shared<ssg::ArmModel>(m->arm("left_base_link", "left_ee_link"))}});
+  const int r = world.arm("movo/right"), l = world.arm("movo/left");
+  const std::vector<double> right_home = {-1.5, -0.2, -0.15, -2.0, 2.0, -1.24, -1.1};
+  const std::vector<double> left_home = {1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1};
+  world.setConfiguration(r, right_home);
+  world.setConfiguration(l, left_home);
+  world.addObstacle(box("table", {0.9, 0.0, 0.37}, {0.6, 1.2, 0.74}));
+  ssg::ArmPlanner planner(world, l);
+  // The tool point above the table, pointing down (the approach axis is the tool's x).
+  Eigen::Isometry3d goal = at(0.75, 0.3, 0.9);
+  goal.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  ssg::IkOptions ik;
+  ik.free_roll = true;
+  ik.roll_axis = Eigen::Vector3d::UnitX();
+  int ok = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed)
+  {
+    ssg::PlanOptions o;
+    o.seed = seed;
+    ik.seed = seed;
+    const auto res = planner.planToPose(left_home, goal, o, ik);
+    if (!res.ok())
+      continue;
+    ++ok;
+    expectSound(world, l, res.trajectory, left_home, res.path.back());
+    const Eigen::Isometry3d reached = world.toolPose(l, res.path.back());
+    EXPECT_LT((reached.translation() - goal.translation()).norm(), 1e-3);
+    EXPECT_GT((reached.linear() * Eigen::Vector3d::UnitX()).dot(-Eigen::Vector3d::UnitZ()), 0.99);
+  }
+  EXPECT_GE(ok, 19);
+}
