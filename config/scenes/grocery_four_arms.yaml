@@ -12,12 +12,12 @@ robots:
     model: lrmate200ic
     base_pose: {xyz: [-2.0, 0.0, 0.4], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0, 0.0, 0.0, 0.0, -1.0, 0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [0, 0, 1], home: [0.0, 0.0, 0.0, 0.0, -1.0, 0.0]}
   - name: fanuc_b
     model: lrmate200ic
     base_pose: {xyz: [-0.9, 0.0, 0.4], rpy: [0, 0, 3.141592653589793]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0, 0.0, 0.0, 0.0, -1.0, 0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [0, 0, 1], home: [0.0, 0.0, 0.0, 0.0, -1.0, 0.0]}
   - name: movo
     model: movo
     base_pose: {xyz: [0.6, 0.0, 0.0], rpy: [0, 0, 3.141592653589793]}
@@ -29,10 +29,12 @@ robots:
       - name: right
         root: right_base_link
         tip: right_ee_link
+        approach: [1, 0, 0]   # the KG-3 closes along the ee_link x axis
         home: [-1.5, -0.2, -0.15, -2.0, 2.0, -1.24, -1.1]
       - name: left
         root: left_base_link
         tip: left_ee_link
+        approach: [1, 0, 0]
         home: [1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1]
 bodies:
   - {name: pedestal_a, shape: box, dimensions: [0.3, 0.3, 0.4], pose: {xyz: [-2.0, 0.0, 0.2]}}

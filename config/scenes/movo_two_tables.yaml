@@ -20,10 +20,12 @@ robots:
       - name: right
         root: right_base_link
         tip: right_ee_link
+        approach: [1, 0, 0]   # the KG-3 closes along the ee_link x axis
         home: [-1.5, -0.2, -0.15, -2.0, 2.0, -1.24, -1.1]
       - name: left
         root: left_base_link
         tip: left_ee_link
+        approach: [1, 0, 0]
         home: [1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1]
 bodies:
   - {name: table1, shape: box, dimensions: [1.0, 0.7, 0.84], pose: {xyz: [0.0, -0.8, 0.42]}}

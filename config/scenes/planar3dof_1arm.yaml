@@ -9,7 +9,7 @@ robots:
     args: {links: "0.3 0.3 0.15"}
     base_pose: {xyz: [0.1, -0.1, 0.0], rpy: [0, 0, -0.5]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0, 0.0, 0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0, 0.0, 0.0]}
 objects:
   - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [0.6, -0.3, 0.0]}, mass: 0.05}
 tasks:

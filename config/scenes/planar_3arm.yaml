@@ -9,19 +9,19 @@ robots:
     args: {links: "0.3"}
     base_pose: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
   - name: r2
     model: planar_arm
     args: {links: "0.3"}
     base_pose: {xyz: [0.5, 0.0, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
   - name: r3
     model: planar_arm
     args: {links: "0.3"}
     base_pose: {xyz: [1.0, 0.0, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
 objects:
   - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [-0.2, 0.0, 0.0]}, mass: 0.05}
 tasks:

@@ -10,25 +10,25 @@ robots:
     args: {links: "0.3"}
     base_pose: {xyz: [0.0, 0.0, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
   - name: r2
     model: planar_arm
     args: {links: "0.3"}
     base_pose: {xyz: [0.5, 0.0, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
   - name: r3
     model: planar_arm
     args: {links: "0.3"}
     base_pose: {xyz: [0.5, 0.5, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
   - name: r4
     model: planar_arm
     args: {links: "0.3"}
     base_pose: {xyz: [0.0, 0.5, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
 bodies:
   - {name: crate, shape: box, dimensions: [0.08, 0.08, 0.08], pose: {xyz: [0.6, -0.15, 0.0]}}
 objects:

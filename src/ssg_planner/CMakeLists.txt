@@ -37,6 +37,8 @@ add_library(ssg_core
   src/core/ompl/arm_planner.cpp
   src/core/geometry.cpp
   src/core/graph.cpp
+  src/core/manipulation.cpp
+  src/core/meet_point_solver.cpp
   src/core/reach.cpp
   src/core/report.cpp
   src/core/robot_model.cpp
@@ -62,10 +64,13 @@ target_link_libraries(scene_obstacles_node ssg_ros)
 add_executable(ssg_graph src/ssg_graph_main.cpp)
 target_link_libraries(ssg_graph ssg_core)
 
+add_executable(ssg_plan src/ssg_plan_main.cpp)
+target_link_libraries(ssg_plan ssg_core)
+
 add_executable(bench_graph bench/bench_graph.cpp)
 target_link_libraries(bench_graph ssg_core)
 
-install(TARGETS bench_graph dssg_node scene_obstacles_node ssg_core ssg_graph ssg_ros
+install(TARGETS bench_graph dssg_node scene_obstacles_node ssg_core ssg_graph ssg_plan ssg_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

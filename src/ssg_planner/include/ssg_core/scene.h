@@ -29,6 +29,7 @@ struct ArmSpec
   std::string root;           ///< root link of the chain (URDF link name)
   std::string tip;            ///< tip link: the gripper's tool point
   std::vector<double> home;   ///< home configuration, one value per movable joint of the chain [rad or m]
+  Eigen::Vector3d approach = Eigen::Vector3d::UnitZ();  ///< gripper approach axis in the tip frame (unit)
 };
 
 struct RobotSpec

@@ -403,7 +403,7 @@ static Scene parseScene(const std::string& file, const std::string& robots_dir_a
     for (std::size_t k = 0; k < arms.size(); ++k)
     {
       const std::string ap = Reader::index(p + ".arms", k);
-      r.keys(arms[k], ap, {"name", "root", "tip", "home"}, {"name", "root", "tip"});
+      r.keys(arms[k], ap, {"name", "root", "tip", "home", "approach"}, {"name", "root", "tip"});
       ArmSpec as;
       as.name = r.str(arms[k]["name"], ap + ".name");
       unique(r, arm_names, as.name, ap + ".name");
@@ -411,6 +411,14 @@ static Scene parseScene(const std::string& file, const std::string& robots_dir_a
       as.tip = r.str(arms[k]["tip"], ap + ".tip");
       if (arms[k]["home"])
         as.home = r.numbers(arms[k]["home"], ap + ".home", 0);
+      if (arms[k]["approach"])
+      {
+        const auto v = r.numbers(arms[k]["approach"], ap + ".approach", 3);
+        as.approach = Eigen::Vector3d(v[0], v[1], v[2]);
+        if (as.approach.norm() < 1e-9)
+          r.fail(ap + ".approach", "the approach axis must not be zero");
+        as.approach.normalize();
+      }
       rs.arms.push_back(as);
     }
     s.robots.push_back(rs);

@@ -1,0 +1,111 @@
+#pragma once
+/// @file manipulation.h
+/// The integration layer (thesis Algorithms 1 and 2): object init and goal -> arm sets
+/// -> arm sequence -> meet points -> primitive tasks, each leg planned for one arm with
+/// priority while the others are obstacles where they stand. Positions in the world
+/// frame [m], angles in rad, times in s.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "ssg_core/arm_planner.h"
+#include "ssg_core/collision_world.h"
+#include "ssg_core/meet_point_solver.h"
+#include "ssg_core/world.h"
+
+namespace ssg
+{
+/// Result codes of a manipulation plan (the names match ssg_msgs/ResultCode).
+enum class TaskCode
+{
+  SUCCESS,
+  INVALID_INPUT,
+  NO_INIT_ARM,
+  NO_GOAL_ARM,
+  DISCONNECTED,
+  UNKNOWN_OBJECT,
+  START_IN_COLLISION,
+  GOAL_IN_COLLISION,
+  NO_IK_SOLUTION,
+  TIMED_OUT,
+  NO_MEET_POINT
+};
+const char* taskCodeName(TaskCode c);
+
+/// One arm's motion of a plan.
+struct Leg
+{
+  enum Kind
+  {
+    TRANSIT,   ///< the gripper is empty
+    TRANSFER   ///< the gripper holds the object
+  };
+  int arm = -1;          ///< index into World::arms()
+  Kind kind = TRANSIT;
+  std::string purpose;   ///< "pick", "to meet point", "receive", "retreat", "place"
+  Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();  ///< object in the tool frame (TRANSFER)
+  double start_time = 0.0;   ///< from the start of the plan [s]
+  Trajectory trajectory;     ///< times from the start of the leg
+};
+
+struct GraspEvent
+{
+  enum Kind { GRASP, RELEASE };
+  Kind kind = GRASP;
+  int arm = -1;
+  double time = 0.0;  ///< from the start of the plan [s]
+};
+
+struct TaskPlan
+{
+  std::string task, object;
+  TaskCode code = TaskCode::INVALID_INPUT;
+  std::string message;
+  std::vector<int> sequence;                   ///< arm indices, from the init arm to the goal arm
+  std::vector<Eigen::Vector3d> meet_points;    ///< held object's centre at each handoff [m]
+  std::vector<Leg> legs;
+  std::vector<GraspEvent> events;
+  double t_graph = 0, t_sequence = 0, t_meet_points = 0, t_motion = 0, t_total = 0;  ///< [ms]
+  bool ok() const { return code == TaskCode::SUCCESS; }
+};
+
+struct ManipulationOptions
+{
+  PlanOptions motion;
+  HandoffOptions handoff;  ///< candidates, clearance, tolerances (the geometry comes from the grasps)
+};
+
+/// Plans the tasks of a World's scene: builds the collision world from the scene (arms
+/// at home, bodies, objects) and plans one task at a time from there.
+class ManipulationPlanner
+{
+public:
+  explicit ManipulationPlanner(const World& world);
+  ~ManipulationPlanner();
+
+  /// Plans carrying @p object to @p goal (world frame). The collision world is put back
+  /// as it was after each plan.
+  TaskPlan plan(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options);
+
+  CollisionWorld& collisionWorld() { return *collision_; }
+  /// The collision-world index of World arm @p i.
+  int collisionArm(std::size_t i) const { return collision_arm_.at(i); }
+  /// Approach axis of World arm @p i in its tool frame.
+  const Eigen::Vector3d& approachAxis(std::size_t i) const { return approach_.at(i); }
+  const std::vector<double>& home(std::size_t i) const { return home_.at(i); }
+
+private:
+  void reset();
+
+  const World& world_;
+  std::unique_ptr<CollisionWorld> collision_;
+  std::vector<int> collision_arm_;
+  std::vector<std::vector<double>> home_;
+  std::vector<Eigen::Vector3d> approach_;
+};
+
+/// The plan as the JSON of `ssg_plan --json` (schema in the README).
+std::string planJson(const World& world, const ManipulationPlanner& planner, const std::vector<TaskPlan>& plans,
+                     const std::vector<Eigen::Isometry3d>& goals);
+}  // namespace ssg

@@ -1,0 +1,57 @@
+#pragma once
+/// @file meet_point_solver.h
+/// Meet points: both arms' joint angles at a handoff, solved together with NLopt's
+/// SLSQP so that the grippers face each other at the handoff distance, within the
+/// joint limits, collision-free, near the meet point candidate. Positions in the world
+/// frame [m], angles in rad.
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "ssg_core/arm_planner.h"
+
+namespace ssg
+{
+struct HandoffOptions
+{
+  /// The receiver's tool frame in the giver's at the handoff: the grippers' relative
+  /// distance and rotation (both hold the object).
+  Eigen::Isometry3d receiver_in_giver = Eigen::Isometry3d::Identity();
+  bool orientation = true;        ///< false: only the tool points' offset counts (planar arms)
+  Eigen::Vector3d giver_approach = Eigen::Vector3d::UnitZ();  ///< giver's approach axis, tool frame
+  Eigen::Vector3d giver_lateral = Eigen::Vector3d::UnitX();   ///< giver's axis held vertical at the start, tool frame
+  int candidates = 24;            ///< candidate points tried, best clearance first
+  double min_clearance = 0.005;   ///< both arms' clearance from everything else, grippers aside [m]
+  int feasible = 3;               ///< feasible candidates to find before taking the one with most clearance
+  double position_tolerance = 1e-3;  ///< [m]
+  double angle_tolerance = 0.02;     ///< [rad]
+  std::uint64_t seed = 1;
+};
+
+struct Handoff
+{
+  bool ok = false;
+  std::vector<double> giver_q, receiver_q;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< midpoint of the two tool points [m]
+  double clearance = 0.0;                              ///< the arms' least clearance there [m]
+  int tried = 0;                                       ///< candidates tried
+  /// Why candidates failed: no IK for the giver, for the receiver, the joint solve
+  /// missed the handoff, a collision, too little clearance.
+  int no_giver_ik = 0, no_receiver_ik = 0, missed = 0, colliding = 0, tight = 0;
+  std::string why() const;
+};
+
+/// Candidate points in the shared region of two reach spheres, best first: the
+/// intersection circle's disc, sampled, ordered by clearance in @p world (capped) and
+/// then by nearness to @p center.
+std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, const Eigen::Vector3d& center_a,
+                                                 double radius_a, const Eigen::Vector3d& center_b, double radius_b,
+                                                 int count);
+
+/// Solves the handoff between @p giver and @p receiver, each starting from its
+/// configuration in @p world, trying @p candidates in order. Each arm is checked
+/// against the world with the other arm at its handoff configuration.
+Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::vector<Eigen::Vector3d>& candidates,
+                     const HandoffOptions& options);
+}  // namespace ssg

@@ -1,0 +1,446 @@
+#include "ssg_core/manipulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace ssg
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double ms(Clock::time_point a, Clock::time_point b)
+{
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+TaskCode fromPlan(PlanCode c)
+{
+  switch (c)
+  {
+    case PlanCode::SUCCESS: return TaskCode::SUCCESS;
+    case PlanCode::INVALID_INPUT: return TaskCode::INVALID_INPUT;
+    case PlanCode::START_IN_COLLISION: return TaskCode::START_IN_COLLISION;
+    case PlanCode::GOAL_IN_COLLISION: return TaskCode::GOAL_IN_COLLISION;
+    case PlanCode::NO_IK_SOLUTION: return TaskCode::NO_IK_SOLUTION;
+    case PlanCode::TIMED_OUT: return TaskCode::TIMED_OUT;
+  }
+  return TaskCode::INVALID_INPUT;
+}
+
+/// Length of a shape along its z axis [m].
+double axialLength(const Shape& s)
+{
+  switch (s.type)
+  {
+    case Shape::BOX: return s.dimensions[2];
+    case Shape::CYLINDER: return s.dimensions[1];
+    case Shape::SPHERE: return 2 * s.dimensions[0];
+  }
+  return 0.0;
+}
+}  // namespace
+
+const char* taskCodeName(TaskCode c)
+{
+  switch (c)
+  {
+    case TaskCode::SUCCESS: return "SUCCESS";
+    case TaskCode::INVALID_INPUT: return "INVALID_INPUT";
+    case TaskCode::NO_INIT_ARM: return "NO_INIT_ARM";
+    case TaskCode::NO_GOAL_ARM: return "NO_GOAL_ARM";
+    case TaskCode::DISCONNECTED: return "DISCONNECTED";
+    case TaskCode::UNKNOWN_OBJECT: return "UNKNOWN_OBJECT";
+    case TaskCode::START_IN_COLLISION: return "START_IN_COLLISION";
+    case TaskCode::GOAL_IN_COLLISION: return "GOAL_IN_COLLISION";
+    case TaskCode::NO_IK_SOLUTION: return "NO_IK_SOLUTION";
+    case TaskCode::TIMED_OUT: return "TIMED_OUT";
+    case TaskCode::NO_MEET_POINT: return "NO_MEET_POINT";
+  }
+  return "?";
+}
+
+ManipulationPlanner::ManipulationPlanner(const World& world) : world_(world)
+{
+  reset();
+}
+
+ManipulationPlanner::~ManipulationPlanner() = default;
+
+void ManipulationPlanner::reset()
+{
+  const Scene& s = world_.scene();
+  collision_ = std::make_unique<CollisionWorld>();
+  collision_arm_.assign(world_.arms().size(), -1);
+  home_.assign(world_.arms().size(), {});
+  approach_.assign(world_.arms().size(), Eigen::Vector3d::UnitZ());
+  for (std::size_t r = 0; r < s.robots.size(); ++r)
+  {
+    const auto arms = world_.armsOf(r);
+    if (arms.empty())
+      continue;
+    std::vector<std::pair<std::string, std::shared_ptr<const ArmModel>>> chains;
+    for (std::size_t a : arms)
+      chains.emplace_back(world_.arms()[a].id, world_.arms()[a].chain);
+    // The base where the graph has it (a mobile base may have moved).
+    const int node = world_.graph().find(world_.arms()[arms[0]].id);
+    const Eigen::Isometry3d base =
+        world_.graph().nodes()[node].arm.base_pose * world_.arms()[arms[0]].root_in_base.inverse();
+    collision_->addRobot(s.robots[r].name, world_.arms()[arms[0]].model, base, s.robots[r].joints, chains);
+    for (std::size_t a : arms)
+    {
+      const WorldArm& wa = world_.arms()[a];
+      collision_arm_[a] = collision_->arm(wa.id);
+      const ArmSpec& spec = s.robots[r].arms[wa.arm];
+      home_[a] = spec.home.empty() ? std::vector<double>(wa.chain->dof(), 0.0) : spec.home;
+      approach_[a] = spec.approach;
+      collision_->setConfiguration(collision_arm_[a], home_[a]);
+    }
+  }
+  for (const auto& o : world_.graph().obstacles())
+    collision_->addObstacle(o);
+  for (const auto& o : s.objects)
+    collision_->addObject(Obstacle{o.name, o.shape, world_.objectPose(o.name)});
+}
+
+TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isometry3d& goal,
+                                   const ManipulationOptions& opt)
+{
+  const auto t0 = Clock::now();
+  TaskPlan tp;
+  tp.object = object;
+  double t_meet = 0.0, t_motion = 0.0;
+  auto finish = [&](TaskCode code, std::string message) {
+    tp.t_meet_points = t_meet;
+    tp.t_motion = t_motion;
+    tp.code = code;
+    tp.message = std::move(message);
+    tp.t_total = ms(t0, Clock::now());
+    reset();
+    return tp;
+  };
+  const BodySpec* body = world_.scene().object(object);
+  if (!body)
+    return finish(TaskCode::UNKNOWN_OBJECT, "no object '" + object + "' in the scene");
+  if (!goal.matrix().allFinite())
+    return finish(TaskCode::INVALID_INPUT, "the goal pose is not finite");
+  const Eigen::Isometry3d start_pose = world_.objectPose(object);
+
+  // Stage 1: arm sets and arm sequence on the graph (Algorithm 2, lines 1-5).
+  const auto t_seq = Clock::now();
+  const ArmSequence seq =
+      shortestSequence(world_.graph(), start_pose.translation(), goal.translation(), world_.searchMethod());
+  tp.t_sequence = ms(t_seq, Clock::now());
+  switch (seq.status)
+  {
+    case ArmSequence::NO_INIT_ARM: return finish(TaskCode::NO_INIT_ARM, "no arm reaches the object");
+    case ArmSequence::NO_GOAL_ARM: return finish(TaskCode::NO_GOAL_ARM, "no arm reaches the goal");
+    case ArmSequence::DISCONNECTED:
+      return finish(TaskCode::DISCONNECTED, "no chain of shared workspaces joins the object to the goal");
+    case ArmSequence::OK: break;
+  }
+  // Graph node index -> World arm index (same order: the World adds arms in order).
+  for (int n : seq.arms)
+    tp.sequence.push_back(n);
+
+  CollisionWorld& cw = *collision_;
+  const std::string owner = "object/" + object;
+  const double length = axialLength(body->shape);
+  double time = 0.0;
+
+  // Grasps are side grasps: the approach axis across the object's axis (its z), the
+  // tool's lateral axis along it, the tool point a quarter of the object's length from
+  // its centre, so that two grippers can hold the two ends at a handoff. A planar arm
+  // holds the object at its tool point.
+  const double offset = 0.25 * length;
+  auto planar = [&](std::size_t a) { return world_.arms()[a].chain->dof() < 6; };
+  auto lateralOf = [&](std::size_t a) {
+    const Eigen::Vector3d& ap = approach_[a];
+    Eigen::Vector3d e = Eigen::Vector3d::UnitZ();
+    if (std::abs(ap.z()) > 0.9)
+      e = Eigen::Vector3d::UnitX();
+    return Eigen::Vector3d((e - e.dot(ap) * ap).normalized());
+  };
+  // The tool of arm a in the object frame: at height s on the axis, approaching along
+  // `dir` (object frame, across the axis), its lateral axis along sigma * z.
+  auto toolInObject = [&](std::size_t a, double s, double sigma, const Eigen::Vector3d& dir) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    if (planar(a))
+      return t;
+    const Eigen::Vector3d ap = approach_[a], lat = lateralOf(a);
+    Eigen::Matrix3d tool_axes, object_axes;
+    tool_axes << ap, lat, ap.cross(lat);
+    const Eigen::Vector3d z = sigma * Eigen::Vector3d::UnitZ();
+    object_axes << dir, z, dir.cross(z);
+    t.linear() = object_axes * tool_axes.inverse();
+    t.translation() = Eigen::Vector3d(0, 0, s);
+    return t;
+  };
+  auto ikOptions = [&](std::size_t a) {
+    IkOptions ik;
+    ik.orientation = world_.arms()[a].chain->dof() >= 6;
+    ik.free_roll = true;
+    ik.roll_axis = lateralOf(a);  // spins the approach about the object's axis
+    ik.seed = opt.motion.seed;
+    return ik;
+  };
+  auto allowGripper = [&](std::size_t a, bool on) {
+    for (const auto& g : cw.gripperOwners(collision_arm_[a]))
+      cw.allow(g, owner, on);
+  };
+  auto addLeg = [&](std::size_t a, Leg::Kind kind, const std::string& purpose, const PlanResult& r,
+                    const Eigen::Isometry3d& grasp) {
+    Leg leg;
+    leg.arm = static_cast<int>(a);
+    leg.kind = kind;
+    leg.purpose = purpose;
+    leg.grasp = grasp;
+    leg.start_time = time;
+    leg.trajectory = r.trajectory;
+    time += r.trajectory.duration();
+    tp.legs.push_back(std::move(leg));
+    cw.setConfiguration(collision_arm_[a], r.path.back());
+  };
+  auto move = [&](std::size_t a, const std::vector<double>& goal_q, PlanResult& r) {
+    const auto tm = Clock::now();
+    PlanOptions o = opt.motion;
+    o.seed = opt.motion.seed * 31 + tp.legs.size();
+    r = ArmPlanner(cw, collision_arm_[a]).plan(cw.configuration(collision_arm_[a]), goal_q, o);
+    t_motion += ms(tm, Clock::now());
+    return r.ok();
+  };
+  // IK for arm a holding the object at object_pose with its tool at tool_in_object
+  // (or with the object upside down).
+  auto solveTool = [&](std::size_t a, const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool_in_object,
+                       std::vector<double>& q) {
+    const auto tm = Clock::now();
+    const ArmPlanner p(cw, collision_arm_[a]);
+    const IkOptions ik = ikOptions(a);
+    bool found = false;
+    for (int flip = 0; flip < 2 && !found; ++flip)
+    {
+      Eigen::Isometry3d op = object_pose;
+      if (flip)
+        op.linear() = op.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      found = p.ik(op * tool_in_object, cw.configuration(collision_arm_[a]), ik, q);
+    }
+    t_motion += ms(tm, Clock::now());
+    return found;
+  };
+
+  // Stage 2: the primitive tasks (Algorithm 2, lines 6-7).
+  const std::size_t first = static_cast<std::size_t>(tp.sequence.front());
+  std::vector<double> q;
+  PlanResult r;
+  allowGripper(first, true);
+  if (!solveTool(first, start_pose, toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX()), q))
+    return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[first].id + " cannot grasp " + object);
+  if (!move(first, q, r))
+    return finish(fromPlan(r.code), world_.arms()[first].id + " pick: " + r.message);
+  addLeg(first, Leg::TRANSIT, "pick", r, Eigen::Isometry3d::Identity());
+  const Eigen::Isometry3d grasp_first = cw.toolPose(collision_arm_[first], q).inverse() * start_pose;
+  cw.attach(collision_arm_[first], object, body->shape, grasp_first);
+  tp.events.push_back({GraspEvent::GRASP, static_cast<int>(first), time});
+
+  Eigen::Isometry3d holding = grasp_first;
+  for (std::size_t k = 0; k + 1 < tp.sequence.size(); ++k)
+  {
+    const std::size_t a = static_cast<std::size_t>(tp.sequence[k]);
+    const std::size_t b = static_cast<std::size_t>(tp.sequence[k + 1]);
+    const int ca = collision_arm_[a], cb = collision_arm_[b];
+    const auto tm = Clock::now();
+    const auto& na = world_.graph().nodes()[tp.sequence[k]];
+    const auto& nb = world_.graph().nodes()[tp.sequence[k + 1]];
+    HandoffOptions ho = opt.handoff;
+    ho.orientation = !planar(a) && !planar(b);
+    ho.giver_approach = approach_[a];
+    ho.giver_lateral = lateralOf(a);
+    ho.seed = opt.motion.seed;
+    if (ho.orientation)
+    {
+      // The receiver takes the other end, from the other side.
+      const Eigen::Isometry3d giver_in_object = holding.inverse();
+      const double s = giver_in_object.translation().z();
+      const double sigma = (giver_in_object.linear() * lateralOf(a)).z() > 0 ? 1.0 : -1.0;
+      Eigen::Vector3d dir = giver_in_object.linear() * approach_[a];
+      dir.z() = 0.0;
+      dir = dir.norm() > 1e-9 ? dir.normalized() : Eigen::Vector3d::UnitX();
+      ho.receiver_in_giver = giver_in_object.inverse() * toolInObject(b, -s, -sigma, -dir);
+    }
+    allowGripper(b, true);
+    const auto candidates =
+        meetPointCandidates(cw, na.center, na.arm.sphere.radius, nb.center, nb.arm.sphere.radius, ho.candidates);
+    const Handoff h = solveHandoff(cw, ca, cb, candidates, ho);
+    t_meet += ms(tm, Clock::now());
+    if (!h.ok)
+      return finish(TaskCode::NO_MEET_POINT, "no feasible handoff between " + world_.arms()[a].id + " and " +
+                                                 world_.arms()[b].id + " (" + h.why() + ")");
+    // The giver brings the object; the receiver comes to take it, grippers facing.
+    if (!move(a, h.giver_q, r))
+      return finish(fromPlan(r.code), world_.arms()[a].id + " to the meet point: " + r.message);
+    addLeg(a, Leg::TRANSFER, "to meet point", r, holding);
+    std::vector<std::pair<std::string, std::string>> hands;
+    for (const auto& ga : cw.gripperOwners(ca))
+      for (const auto& gb : cw.gripperOwners(cb))
+        if (!cw.allowed(ga, gb))
+        {
+          cw.allow(ga, gb);
+          hands.emplace_back(ga, gb);
+        }
+    if (!move(b, h.receiver_q, r))
+      return finish(fromPlan(r.code), world_.arms()[b].id + " to receive: " + r.message);
+    addLeg(b, Leg::TRANSIT, "receive", r, Eigen::Isometry3d::Identity());
+    const Eigen::Isometry3d object_pose = cw.toolPose(ca, h.giver_q) * holding;
+    tp.meet_points.push_back(object_pose.translation());
+    cw.detach(ca, false);
+    holding = cw.toolPose(cb, h.receiver_q).inverse() * object_pose;
+    cw.attach(cb, object, body->shape, holding);
+    tp.events.push_back({GraspEvent::GRASP, static_cast<int>(b), time});
+    tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(a), time});
+    // The giver goes home (its gripper may leave the object it touches).
+    allowGripper(a, true);
+    if (!move(a, home_[a], r))
+      return finish(fromPlan(r.code), world_.arms()[a].id + " retreat: " + r.message);
+    addLeg(a, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
+    allowGripper(a, false);
+    for (const auto& [x, y] : hands)
+      cw.allow(x, y, false);
+  }
+
+  const std::size_t last = static_cast<std::size_t>(tp.sequence.back());
+  const int cl = collision_arm_[last];
+  // Place: the tool where the held object sits at the goal (any turn about the vertical).
+  if (!solveTool(last, goal, holding.inverse(), q))
+    return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
+                                                " at the goal");
+  if (!move(last, q, r))
+    return finish(fromPlan(r.code), world_.arms()[last].id + " place: " + r.message);
+  addLeg(last, Leg::TRANSFER, "place", r, holding);
+  cw.detach(cl, true);
+  tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(last), time});
+  allowGripper(last, true);
+  if (!move(last, home_[last], r))
+    return finish(fromPlan(r.code), world_.arms()[last].id + " retreat: " + r.message);
+  addLeg(last, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
+
+  return finish(TaskCode::SUCCESS, std::to_string(tp.sequence.size()) + " arms, " +
+                                       std::to_string(tp.meet_points.size()) + " handoffs, " +
+                                       std::to_string(tp.legs.size()) + " legs");
+}
+
+namespace
+{
+std::string num(double v)
+{
+  std::ostringstream s;
+  s << std::setprecision(9) << v;
+  return s.str();
+}
+
+std::string arr(const std::vector<double>& v)
+{
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i)
+    s += (i ? ", " : "") + num(v[i]);
+  return s + "]";
+}
+
+std::string vec3(const Eigen::Vector3d& v)
+{
+  return arr({v.x(), v.y(), v.z()});
+}
+
+std::string str(const std::string& s)
+{
+  std::string out = "\"";
+  for (char c : s)
+    out += (c == '"' || c == '\\') ? std::string("\\") + c : std::string(1, c);
+  return out + "\"";
+}
+
+std::string pose(const Eigen::Isometry3d& p)
+{
+  return "{\"xyz\": " + vec3(p.translation()) + ", \"rpy\": " + vec3(rpyFromRotation(p.linear())) + "}";
+}
+}  // namespace
+
+std::string planJson(const World& world, const ManipulationPlanner& planner, const std::vector<TaskPlan>& plans,
+                     const std::vector<Eigen::Isometry3d>& goals)
+{
+  const Scene& s = world.scene();
+  std::ostringstream j;
+  j << "{\n  \"scene\": " << str(s.name) << ",\n  \"arms\": [";
+  for (std::size_t a = 0; a < world.arms().size(); ++a)
+  {
+    const WorldArm& wa = world.arms()[a];
+    const RobotSpec& rs = s.robots[wa.robot];
+    const auto& node = world.graph().nodes()[world.graph().find(wa.id)];
+    j << (a ? "," : "") << "\n    {\"name\": " << str(wa.id) << ", \"urdf\": "
+      << str(robotsDirFor(s.file) + "/" + rs.model + ".urdf.xacro") << ", \"xacro_args\": {";
+    bool first = true;
+    for (const auto& [k, v] : rs.args)
+    {
+      j << (first ? "" : ", ") << str(k) << ": " << str(v);
+      first = false;
+    }
+    j << "}, \"base_pose\": " << pose(node.arm.base_pose) << ", \"root_link\": " << str(wa.chain->root())
+      << ", \"joint_names\": [";
+    for (std::size_t k = 0; k < wa.chain->jointNames().size(); ++k)
+      j << (k ? ", " : "") << str(wa.chain->jointNames()[k]);
+    j << "], \"gripper_link\": " << str(wa.chain->tip()) << ", \"start_q\": " << arr(planner.home(a)) << "}";
+  }
+  j << "\n  ],\n  \"bodies\": [";
+  bool first = true;
+  auto body = [&](const std::string& name, const Shape& sh, const Eigen::Isometry3d& p, bool movable) {
+    j << (first ? "" : ",") << "\n    {\"name\": " << str(name) << ", \"shape\": " << str(Shape::typeName(sh.type))
+      << ", \"dimensions\": " << arr(sh.dimensions) << ", \"pose\": " << pose(p)
+      << ", \"movable\": " << (movable ? "true" : "false") << "}";
+    first = false;
+  };
+  for (const auto& o : world.graph().obstacles())
+    body(o.id, o.shape, o.pose, false);
+  for (const auto& o : s.objects)
+    body(o.name, o.shape, world.objectPose(o.name), true);
+  j << "\n  ],\n  \"tasks\": [";
+  double t_graph = 0, t_seq = 0, t_mp = 0, t_motion = 0, t_total = 0;
+  for (std::size_t i = 0; i < plans.size(); ++i)
+  {
+    const TaskPlan& tp = plans[i];
+    j << (i ? "," : "") << "\n    {\"name\": " << str(tp.task) << ", \"object\": " << str(tp.object)
+      << ", \"goal\": " << pose(goals[i]) << ", \"result\": " << str(taskCodeName(tp.code))
+      << ", \"message\": " << str(tp.message) << ", \"arm_sequence\": [";
+    for (std::size_t k = 0; k < tp.sequence.size(); ++k)
+      j << (k ? ", " : "") << str(world.arms()[tp.sequence[k]].id);
+    j << "], \"meet_points\": [";
+    for (std::size_t k = 0; k < tp.meet_points.size(); ++k)
+      j << (k ? ", " : "") << vec3(tp.meet_points[k]);
+    j << "], \"legs\": [";
+    for (std::size_t k = 0; k < tp.legs.size(); ++k)
+    {
+      const Leg& leg = tp.legs[k];
+      j << (k ? "," : "") << "\n      {\"arm\": " << str(world.arms()[leg.arm].id)
+        << ", \"kind\": " << str(leg.kind == Leg::TRANSIT ? "transit" : "transfer")
+        << ", \"purpose\": " << str(leg.purpose);
+      if (leg.kind == Leg::TRANSFER)
+        j << ", \"grasp\": " << pose(leg.grasp);
+      j << ", \"points\": [";
+      for (std::size_t p = 0; p < leg.trajectory.q.size(); ++p)
+        j << (p ? ", " : "") << "{\"t\": " << num(leg.start_time + leg.trajectory.t[p])
+          << ", \"q\": " << arr(leg.trajectory.q[p]) << "}";
+      j << "]}";
+    }
+    j << "]}";
+    t_graph += tp.t_graph;
+    t_seq += tp.t_sequence;
+    t_mp += tp.t_meet_points;
+    t_motion += tp.t_motion;
+    t_total += tp.t_total;
+  }
+  j << "\n  ],\n  \"timing_ms\": {\"graph\": " << num(t_graph) << ", \"sequence\": " << num(t_seq)
+    << ", \"meet_points\": " << num(t_mp) << ", \"motion\": " << num(t_motion) << ", \"total\": " << num(t_total)
+    << "}\n}\n";
+  return j.str();
+}
+}  // namespace ssg

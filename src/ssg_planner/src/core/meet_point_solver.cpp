@@ -1,0 +1,296 @@
+#include "ssg_core/meet_point_solver.h"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ssg
+{
+namespace
+{
+struct Problem
+{
+  const CollisionWorld* world;
+  int giver, receiver;
+  std::size_t na, nb;
+  Eigen::Vector3d target;
+  std::vector<double> x0;
+  HandoffOptions o;
+
+  void split(const double* x, std::vector<double>& qa, std::vector<double>& qb) const
+  {
+    qa.assign(x, x + na);
+    qb.assign(x + na, x + na + nb);
+  }
+  void tools(const double* x, Eigen::Isometry3d& ta, Eigen::Isometry3d& tb) const
+  {
+    std::vector<double> qa, qb;
+    split(x, qa, qb);
+    ta = world->toolPose(giver, qa);
+    tb = world->toolPose(receiver, qb);
+  }
+  /// The handoff's equality residual: the receiver's tool point where the relative
+  /// transform puts it (3 values).
+  Eigen::Vector3d residual(const double* x) const
+  {
+    Eigen::Isometry3d ta, tb;
+    tools(x, ta, tb);
+    return tb.translation() - (ta * o.receiver_in_giver).translation();
+  }
+  double objective(const double* x) const
+  {
+    Eigen::Isometry3d ta, tb;
+    tools(x, ta, tb);
+    const Eigen::Vector3d mid = 0.5 * (ta.translation() + tb.translation());
+    double f = (mid - target).squaredNorm();
+    if (o.orientation)
+      f += 0.1 * (tb.linear() - ta.linear() * o.receiver_in_giver.linear()).squaredNorm();
+    double reg = 0.0;
+    for (std::size_t i = 0; i < x0.size(); ++i)
+      reg += (x[i] - x0[i]) * (x[i] - x0[i]);
+    return f + 1e-4 * reg;
+  }
+};
+
+double objectiveCb(unsigned n, const double* x, double* grad, void* data)
+{
+  const auto* p = static_cast<const Problem*>(data);
+  const double f = p->objective(x);
+  if (grad)
+  {
+    std::vector<double> y(x, x + n);
+    for (unsigned i = 0; i < n; ++i)
+    {
+      const double h = 1e-6;
+      y[i] = x[i] + h;
+      const double fp = p->objective(y.data());
+      y[i] = x[i] - h;
+      const double fm = p->objective(y.data());
+      y[i] = x[i];
+      grad[i] = (fp - fm) / (2 * h);
+    }
+  }
+  return f;
+}
+
+void constraintCb(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data)
+{
+  const auto* p = static_cast<const Problem*>(data);
+  const Eigen::Vector3d r = p->residual(x);
+  for (unsigned k = 0; k < m; ++k)
+    result[k] = r[k];
+  if (grad)
+  {
+    std::vector<double> y(x, x + n);
+    for (unsigned i = 0; i < n; ++i)
+    {
+      const double h = 1e-6;
+      y[i] = x[i] + h;
+      const Eigen::Vector3d rp = p->residual(y.data());
+      y[i] = x[i] - h;
+      const Eigen::Vector3d rm = p->residual(y.data());
+      y[i] = x[i];
+      for (unsigned k = 0; k < m; ++k)
+        grad[k * n + i] = (rp[k] - rm[k]) / (2 * h);
+    }
+  }
+}
+}  // namespace
+
+std::string Handoff::why() const
+{
+  return std::to_string(tried) + " candidates: " + std::to_string(no_giver_ik) + " out of the giver's reach, " +
+         std::to_string(no_receiver_ik) + " out of the receiver's, " + std::to_string(missed) + " missed, " +
+         std::to_string(colliding) + " in collision, " + std::to_string(tight) + " too tight";
+}
+
+std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, const Eigen::Vector3d& ca, double ra,
+                                                 const Eigen::Vector3d& cb, double rb, int count)
+{
+  const Eigen::Vector3d delta = cb - ca;
+  const double d = delta.norm();
+  std::vector<Eigen::Vector3d> points;
+  if (d < 1e-9 || d >= ra + rb)
+    return points;
+  const Eigen::Vector3d u = delta / d;
+  const double a = std::clamp((d * d + ra * ra - rb * rb) / (2 * d), d - rb, ra);
+  const Eigen::Vector3d c = ca + a * u;
+  const double rho = std::sqrt(std::max(0.0, ra * ra - a * a));
+  // The disc's axes: one horizontal (in the plane of planar arms), one as vertical as can be.
+  Eigen::Vector3d v2 = Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ().dot(u) * u;
+  if (v2.norm() < 1e-6)
+    v2 = Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX().dot(u) * u;
+  v2.normalize();
+  const Eigen::Vector3d v1 = u.cross(v2).normalized();
+  points.push_back(c);
+  for (double f : {0.2, 0.4, 0.6, 0.8, 0.95, 0.999})
+    for (int k = 0; k < 24; ++k)
+    {
+      const double t = 2 * M_PI * k / 24;
+      points.push_back(c + f * rho * (std::cos(t) * v1 + std::sin(t) * v2));
+    }
+  constexpr double CAP = 0.15;  // beyond this, clearance is not worth a longer reach
+  std::vector<std::pair<double, double>> score;
+  for (const auto& p : points)
+    score.emplace_back(std::round(std::min(world.pointClearance(p), CAP) * 100.0) / 100.0, (p - c).norm());
+  std::vector<std::size_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i)
+    order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return score[x].first > score[y].first || (score[x].first == score[y].first && score[x].second < score[y].second);
+  });
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i < order.size() && static_cast<int>(out.size()) < count; ++i)
+    out.push_back(points[order[i]]);
+  return out;
+}
+
+Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::vector<Eigen::Vector3d>& candidates,
+                     const HandoffOptions& o)
+{
+  Handoff h;
+  // The two grippers may touch each other at a handoff.
+  std::vector<std::pair<std::string, std::string>> granted;
+  for (const auto& ga : world.gripperOwners(giver))
+    for (const auto& gb : world.gripperOwners(receiver))
+      if (!world.allowed(ga, gb))
+      {
+        world.allow(ga, gb);
+        granted.emplace_back(ga, gb);
+      }
+  struct Revoke
+  {
+    CollisionWorld& w;
+    const std::vector<std::pair<std::string, std::string>>& pairs;
+    ~Revoke()
+    {
+      for (const auto& [a, b] : pairs)
+        w.allow(a, b, false);
+    }
+  } revoke{world, granted};
+  const ArmPlanner pa(world, giver), pb(world, receiver);
+  const std::vector<double> qa0 = world.configuration(giver), qb0 = world.configuration(receiver);
+  const Eigen::Vector3d axis_line =
+      (world.toolPose(receiver, qb0).translation() - world.toolPose(giver, qa0).translation()).normalized();
+  int found = 0;
+  for (const auto& p : candidates)
+  {
+    ++h.tried;
+    // Start: each arm alone, by IK: the giver approaching towards the receiver's base with
+    // its lateral axis vertical, the receiver where the relative transform puts it, the
+    // midpoint of the tool points at the candidate.
+    Eigen::Vector3d a = world.armBase(receiver).translation() - world.armBase(giver).translation();
+    a.z() = 0.0;
+    a = a.norm() > 1e-6 ? a.normalized() : axis_line;
+    Eigen::Isometry3d ta = Eigen::Isometry3d::Identity();
+    Eigen::Matrix3d tool_axes, world_axes;
+    const Eigen::Vector3d up = std::abs(a.z()) > 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d lateral = (up - up.dot(a) * a).normalized();
+    tool_axes << o.giver_approach, o.giver_lateral, o.giver_approach.cross(o.giver_lateral);
+    world_axes << a, lateral, a.cross(lateral);
+    ta.linear() = world_axes * tool_axes.inverse();
+    const Eigen::Vector3d rel = ta.linear() * o.receiver_in_giver.translation();
+    ta.translation() = p - 0.5 * rel;
+    const Eigen::Isometry3d tb = ta * o.receiver_in_giver;
+    IkOptions ik;
+    ik.orientation = o.orientation;
+    ik.free_roll = false;
+    ik.position_tolerance = o.position_tolerance;
+    ik.angle_tolerance = o.angle_tolerance;
+    ik.seed = o.seed + static_cast<std::uint64_t>(h.tried);
+    std::vector<double> qa, qb;
+    if (!pa.ik(ta, qa0, ik, qa))
+    {
+      ++h.no_giver_ik;
+      continue;
+    }
+    if (!pb.ik(tb, qb0, ik, qb))
+    {
+      ++h.no_receiver_ik;
+      continue;
+    }
+
+    // Both arms together: SLSQP keeps the handoff constraint and brings the midpoint to
+    // the candidate, the grippers face to face, near the start.
+    Problem prob{&world, giver, receiver, qa.size(), qb.size(), p, {}, o};
+    std::vector<double> x(qa);
+    x.insert(x.end(), qb.begin(), qb.end());
+    prob.x0 = x;
+    std::vector<double> lo, hi;
+    for (int arm : {giver, receiver})
+      for (const auto& l : world.armModel(arm).limits())
+      {
+        lo.push_back(l.continuous ? -2 * M_PI : l.lower);
+        hi.push_back(l.continuous ? 2 * M_PI : l.upper);
+      }
+    try
+    {
+      nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(x.size()));
+      opt.set_lower_bounds(lo);
+      opt.set_upper_bounds(hi);
+      opt.set_min_objective(objectiveCb, &prob);
+      opt.add_equality_mconstraint(constraintCb, &prob, std::vector<double>(3, 1e-6));
+      opt.set_xtol_rel(1e-6);
+      opt.set_maxeval(100);
+      double f = 0.0;
+      opt.optimize(x, f);
+    }
+    catch (const std::exception&)
+    {
+      // A failed polish leaves the IK start, which already meets the constraint.
+      x = prob.x0;
+    }
+    prob.split(x.data(), qa, qb);
+    if (prob.residual(x.data()).norm() > o.position_tolerance)
+    {
+      ++h.missed;
+      continue;
+    }
+    if (o.orientation)
+    {
+      Eigen::Isometry3d fa, fb;
+      prob.tools(x.data(), fa, fb);
+      const Eigen::Matrix3d err = (fa.linear() * o.receiver_in_giver.linear()).transpose() * fb.linear();
+      if (Eigen::AngleAxisd(err).angle() > o.angle_tolerance)
+      {
+        ++h.missed;
+        continue;
+      }
+    }
+    // Collision-free, each with the other there, and with room to spare.
+    world.setConfiguration(receiver, qb);
+    const bool a_free = !world.inCollision(giver, qa);
+    const double ca = a_free ? world.clearance(giver, qa) : 0.0;
+    world.setConfiguration(giver, qa);
+    const bool b_free = !world.inCollision(receiver, qb);
+    const double cb = b_free ? world.clearance(receiver, qb) : 0.0;
+    world.setConfiguration(giver, qa0);
+    world.setConfiguration(receiver, qb0);
+    if (!a_free || !b_free)
+    {
+      ++h.colliding;
+      continue;
+    }
+    if (std::min(ca, cb) < o.min_clearance)
+    {
+      ++h.tight;
+      continue;
+    }
+    ++found;
+    if (!h.ok || std::min(ca, cb) > h.clearance)
+    {
+      h.ok = true;
+      h.giver_q = qa;
+      h.receiver_q = qb;
+      Eigen::Isometry3d fa, fb;
+      prob.tools(x.data(), fa, fb);
+      h.position = 0.5 * (fa.translation() + fb.translation());
+      h.clearance = std::min(ca, cb);
+    }
+    if (found >= o.feasible)
+      break;
+  }
+  return h;
+}
+}  // namespace ssg

@@ -1,0 +1,125 @@
+// ssg_plan: plans a scene's tasks with no ROS master (the graph, the arm sequence, the
+// meet points and every arm's motion) and prints a summary; --json writes the plan.
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "ssg_core/manipulation.h"
+
+namespace
+{
+int usage()
+{
+  std::cerr << "usage: ssg_plan --scene FILE [--task N] [--planner rrtconnect|rrtstar] [--seed S]\n"
+               "                [--time-limit T] [--json OUT.json] [--robots-dir DIR]\n";
+  return 2;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  std::string scene, json, robots_dir;
+  int task = -1;
+  ssg::ManipulationOptions opt;
+  try
+  {
+    for (int i = 1; i < argc; ++i)
+    {
+      const std::string a = argv[i];
+      const bool has = i + 1 < argc;
+      if (a == "--scene" && has)
+        scene = argv[++i];
+      else if (a == "--task" && has)
+        task = std::stoi(argv[++i]);
+      else if (a == "--planner" && has)
+      {
+        const std::string p = argv[++i];
+        if (p == "rrtconnect")
+          opt.motion.planner = ssg::PlanOptions::RRT_CONNECT;
+        else if (p == "rrtstar")
+          opt.motion.planner = ssg::PlanOptions::RRT_STAR;
+        else
+          return usage();
+      }
+      else if (a == "--seed" && has)
+        opt.motion.seed = std::stoull(argv[++i]);
+      else if (a == "--time-limit" && has)
+        opt.motion.time_limit = std::stod(argv[++i]);
+      else if (a == "--json" && has)
+        json = argv[++i];
+      else if (a == "--robots-dir" && has)
+        robots_dir = argv[++i];
+      else
+        return usage();
+    }
+  }
+  catch (const std::exception&)
+  {
+    return usage();
+  }
+  if (scene.empty())
+    return usage();
+  try
+  {
+    ssg::WorldOptions wo;
+    wo.robots_dir = robots_dir;
+    const ssg::World world = ssg::World::load(scene, wo);
+    if (task >= static_cast<int>(world.scene().tasks.size()))
+    {
+      std::cerr << "ssg_plan: the scene has " << world.scene().tasks.size() << " tasks; --task " << task
+                << " does not exist\n";
+      return 1;
+    }
+    ssg::ManipulationPlanner planner(world);
+    std::vector<ssg::TaskPlan> plans;
+    std::vector<Eigen::Isometry3d> goals;
+    bool all_ok = true;
+    for (std::size_t i = 0; i < world.scene().tasks.size(); ++i)
+    {
+      if (task >= 0 && static_cast<int>(i) != task)
+        continue;
+      const auto& t = world.scene().tasks[i];
+      ssg::TaskPlan tp = planner.plan(t.object, t.goal, opt);
+      tp.task = t.name;
+      all_ok &= tp.ok();
+      std::string seq;
+      for (int a : tp.sequence)
+        seq += (seq.empty() ? "" : " -> ") + world.arms()[a].id;
+      std::printf("task %s (%s): %s: %s\n", t.name.c_str(), t.object.c_str(), ssg::taskCodeName(tp.code),
+                  tp.message.c_str());
+      std::printf("  arm sequence: %s\n", seq.empty() ? "(none)" : seq.c_str());
+      for (const auto& mp : tp.meet_points)
+        std::printf("  meet point: [%.3f %.3f %.3f] m\n", mp.x(), mp.y(), mp.z());
+      double end = 0.0;
+      for (const auto& leg : tp.legs)
+      {
+        std::printf("  leg %-14s %-8s %-13s %3zu points, %.2f s\n", world.arms()[leg.arm].id.c_str(),
+                    leg.kind == ssg::Leg::TRANSIT ? "transit" : "transfer", leg.purpose.c_str(),
+                    leg.trajectory.q.size(), leg.trajectory.duration());
+        end = std::max(end, leg.start_time + leg.trajectory.duration());
+      }
+      std::printf("  times [ms]: sequence %.3f, meet points %.3f, motion %.3f, total %.3f; execution %.2f s\n",
+                  tp.t_sequence, tp.t_meet_points, tp.t_motion, tp.t_total, end);
+      plans.push_back(std::move(tp));
+      goals.push_back(t.goal);
+    }
+    if (!json.empty())
+    {
+      std::ofstream out(json);
+      out << ssg::planJson(world, planner, plans, goals);
+      if (!out)
+      {
+        std::cerr << "ssg_plan: cannot write " << json << "\n";
+        return 1;
+      }
+      std::printf("wrote %s\n", json.c_str());
+    }
+    return all_ok ? 0 : 3;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "ssg_plan: " << e.what() << "\n";
+    return 1;
+  }
+}
