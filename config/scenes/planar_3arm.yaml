@@ -1,5 +1,7 @@
 # Thesis chapter 3: three planar single-link arms (link 0.3 m, joints in [-pi, pi]) in a
 # row; the object must pass r1 -> r2 -> r3.
+# A single-link arm holds an object at its link's length only: objects and goals lie
+# 0.299 m from the arm that handles them.
 name: planar_3arm
 frame: world
 graph: {reach_model: sphere, weight: hops}
@@ -23,9 +25,9 @@ robots:
     arms:
       - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
 objects:
-  - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [-0.2, 0.0, 0.0]}, mass: 0.05}
+  - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [-0.299, 0.0, 0.0]}, mass: 0.05}
 tasks:
-  - {name: carry_puck, object: puck, goal: {xyz: [1.2, 0.0, 0.0]}}
+  - {name: carry_puck, object: puck, goal: {xyz: [1.299, 0.0, 0.0]}}
 cameras:
   - name: overhead
     parent: world

@@ -1,6 +1,8 @@
 # Thesis chapter 3: four planar single-link arms on a 0.5 m square. Two routes of equal
 # hop count lead from r1 to r3; a box in r2's workspace makes the obstacle-count weight
 # (Defs. 4.2.5 and 4.2.7) choose r1 -> r4 -> r3.
+# A single-link arm holds an object at its link's length only: objects and goals lie
+# 0.299 m from the arm that handles them.
 name: planar_4arm
 frame: world
 graph: {reach_model: sphere, weight: obstacle_count}
@@ -32,9 +34,9 @@ robots:
 bodies:
   - {name: crate, shape: box, dimensions: [0.08, 0.08, 0.08], pose: {xyz: [0.6, -0.15, 0.0]}}
 objects:
-  - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [-0.2, -0.1, 0.0]}, mass: 0.05}
+  - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [-0.267, -0.134, 0.0]}, mass: 0.05}
 tasks:
-  - {name: carry_puck, object: puck, goal: {xyz: [0.7, 0.65, 0.0]}}
+  - {name: carry_puck, object: puck, goal: {xyz: [0.739, 0.679, 0.0]}}
 cameras:
   - name: overhead
     parent: world

@@ -1,6 +1,8 @@
 # Thesis Fig. 3.4: six planar single-link arms on a ring (circumradius 0.5 m, so only
 # neighbours on the ring share workspace). The object starts by r1 and ends by r5; the
 # shortest arm sequence is r1 -> r6 -> r5.
+# A single-link arm holds an object at its link's length only: objects and goals lie
+# 0.299 m from the arm that handles them.
 name: planar_6arm
 frame: world
 graph: {reach_model: sphere, weight: hops}
@@ -42,9 +44,9 @@ robots:
     arms:
       - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
 objects:
-  - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [0.0, 0.75, 0.0]}, mass: 0.05}
+  - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [0.0, 0.799, 0.0]}, mass: 0.05}
 tasks:
-  - {name: carry_puck, object: puck, goal: {xyz: [-0.649519, -0.375, 0.0]}}
+  - {name: carry_puck, object: puck, goal: {xyz: [-0.691947, -0.3995, 0.0]}}
 cameras:
   - name: overhead
     parent: world

@@ -1,5 +1,7 @@
 # Thesis Fig. 3.5, Scheme 2: two objects carried at once by disjoint arm pairs:
 # o1 [-0.2 0.8] -> [0.6 0.8] by r1, r2 and o2 [-0.2 -0.15] -> [0.6 -0.15] by r3, r4.
+# A single-link arm holds an object at its link's length only: each arm stands 0.299 m
+# from the point it handles, the pairs facing away from each other at home.
 name: planar_parallel
 frame: world
 graph: {reach_model: sphere, weight: hops}
@@ -7,27 +9,27 @@ robots:
   - name: r1
     model: planar_arm
     args: {links: "0.3"}
-    base_pose: {xyz: [0.0, 0.8, 0.0], rpy: [0, 0, 0]}
+    base_pose: {xyz: [0.099, 0.79, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [1.5707963]}
   - name: r2
     model: planar_arm
     args: {links: "0.3"}
-    base_pose: {xyz: [0.45, 0.8, 0.0], rpy: [0, 0, 0]}
+    base_pose: {xyz: [0.301, 0.8, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [-1.5707963]}
   - name: r3
     model: planar_arm
     args: {links: "0.3"}
-    base_pose: {xyz: [0.0, -0.15, 0.0], rpy: [0, 0, 0]}
+    base_pose: {xyz: [0.099, -0.16, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [1.5707963]}
   - name: r4
     model: planar_arm
     args: {links: "0.3"}
-    base_pose: {xyz: [0.45, -0.15, 0.0], rpy: [0, 0, 0]}
+    base_pose: {xyz: [0.301, -0.15, 0.0], rpy: [0, 0, 0]}
     arms:
-      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [0.0]}
+      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [-1.5707963]}
 objects:
   - {name: o1, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [-0.2, 0.8, 0.0]}, mass: 0.05}
   - {name: o2, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [-0.2, -0.15, 0.0]}, mass: 0.05}

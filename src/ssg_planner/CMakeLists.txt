@@ -67,10 +67,13 @@ target_link_libraries(ssg_graph ssg_core)
 add_executable(ssg_plan src/ssg_plan_main.cpp)
 target_link_libraries(ssg_plan ssg_core)
 
+add_executable(bench_plan bench/bench_plan.cpp)
+target_link_libraries(bench_plan ssg_core)
+
 add_executable(bench_graph bench/bench_graph.cpp)
 target_link_libraries(bench_graph ssg_core)
 
-install(TARGETS bench_graph dssg_node scene_obstacles_node ssg_core ssg_graph ssg_plan ssg_ros
+install(TARGETS bench_graph bench_plan dssg_node scene_obstacles_node ssg_core ssg_graph ssg_plan ssg_ros
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -80,7 +83,7 @@ install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   get_filename_component(SSG_PKG_DIR ${CMAKE_CURRENT_SOURCE_DIR} REALPATH)
   get_filename_component(SSG_TOP ${SSG_PKG_DIR}/../.. ABSOLUTE)
-  foreach(t test_scene test_robot_model test_reach test_graph test_sequence test_collision test_arm_planner)
+  foreach(t test_scene test_robot_model test_reach test_graph test_sequence test_collision test_arm_planner test_manipulation)
     catkin_add_gtest(${t} test/${t}.cpp)
     target_link_libraries(${t} ssg_core gtest_main)
     target_compile_definitions(${t} PRIVATE SSG_TOP="${SSG_TOP}"

@@ -34,7 +34,7 @@ struct PlanOptions
   double time_limit = 1.0;           ///< [s]
   std::uint64_t seed = 1;            ///< seeds the sampler, the planner and the simplifier
   bool simplify = true;
-  double resolution = 0.02;          ///< largest joint step between checked states [rad]
+  double resolution = 0.005;         ///< largest joint step between checked states [rad]
   double acceleration = 1.0;         ///< joint acceleration limit [rad/s^2]
   double sample_period = 0.05;       ///< time between trajectory points [s]
 };

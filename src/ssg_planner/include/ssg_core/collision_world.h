@@ -5,6 +5,7 @@
 /// held by grippers, and allowed-collision pairs. Poses in the world frame [m].
 
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <set>
@@ -82,6 +83,13 @@ public:
   /// "object/<id>" while it grasps.
   void allow(const std::string& owner_a, const std::string& owner_b, bool allowed = true);
   bool allowed(const std::string& owner_a, const std::string& owner_b) const;
+  /// The allowed pairs as they are now, to put back with restoreAllowed().
+  struct AllowedSnapshot
+  {
+    std::vector<std::uint64_t> pairs;
+  };
+  AllowedSnapshot allowedSnapshot() const;
+  void restoreAllowed(const AllowedSnapshot& snapshot);
   /// The links of an arm beyond its last joint (its gripper), as owner names.
   std::vector<std::string> gripperOwners(int arm) const;
 

@@ -96,6 +96,9 @@ public:
   const std::vector<double>& home(std::size_t i) const { return home_.at(i); }
 
 private:
+  void build();
+  /// Puts the collision world back as built: arms home, objects where the World has
+  /// them, the allowed pairs as they were.
   void reset();
 
   const World& world_;
@@ -103,6 +106,7 @@ private:
   std::vector<int> collision_arm_;
   std::vector<std::vector<double>> home_;
   std::vector<Eigen::Vector3d> approach_;
+  CollisionWorld::AllowedSnapshot allowed_;
 };
 
 /// The plan as the JSON of `ssg_plan --json` (schema in the README).

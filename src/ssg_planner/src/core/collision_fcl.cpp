@@ -132,6 +132,8 @@ struct CollisionWorld::Impl
   {
     int owner = -1;
     Geometry geom;
+    double capsule_radius = -1.0;  // a capsule or a sphere (half-length 0): tested exactly here
+    double half_length = 0.0;
     std::unique_ptr<fcl::CollisionObjectd> obj;
     Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
     int anchor = -1;  // arm chain segment that carries it; -1: the arm root
@@ -157,6 +159,7 @@ struct CollisionWorld::Impl
     std::vector<ElementPtr> elements;
     std::vector<int> gripper_owners;
     ElementPtr held;
+    fcl::AABBd aabb;  // of all its elements (and the held object) where they are placed
     std::string held_id;
     Shape held_shape;
     Eigen::Isometry3d held_in_tool = Eigen::Isometry3d::Identity();
@@ -171,6 +174,7 @@ struct CollisionWorld::Impl
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     std::map<std::string, double> joints;
     std::vector<ElementPtr> body;
+    fcl::AABBd body_aabb;
     std::vector<Eigen::Isometry3d> body_link_in_base;
     std::vector<int> arms;
   };
@@ -185,6 +189,28 @@ struct CollisionWorld::Impl
   std::map<std::string, int> owner_ids;
   std::vector<std::string> owner_names;
   std::unordered_set<std::uint64_t> acm;
+  std::vector<std::uint8_t> acm_flat;  // acm as an owner x owner matrix, for the hot path
+  std::size_t acm_n = 0;
+  void allowPair(int a, int b, bool on)
+  {
+    if (on)
+      acm.insert(key(a, b));
+    else
+      acm.erase(key(a, b));
+    const std::size_t n = owner_names.size();
+    if (n != acm_n)
+    {
+      acm_flat.assign(n * n, 0);
+      acm_n = n;
+      for (const auto k : acm)
+      {
+        const auto x = static_cast<std::size_t>(k >> 32), y = static_cast<std::size_t>(k & 0xffffffffu);
+        acm_flat[x * n + y] = acm_flat[y * n + x] = 1;
+      }
+    }
+    else
+      acm_flat[static_cast<std::size_t>(a) * n + b] = acm_flat[static_cast<std::size_t>(b) * n + a] = on;
+  }
   mutable std::size_t checks = 0;
   mutable std::vector<Eigen::Isometry3d> frames;  // scratch: segment frames
 
@@ -203,12 +229,24 @@ struct CollisionWorld::Impl
   }
   bool isAllowed(int a, int b) const
   {
-    return a == b || acm.count(key(a, b)) > 0;
+    if (a == b)
+      return true;
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    if (ua < acm_n && ub < acm_n)
+      return acm_flat[ua * acm_n + ub] != 0;
+    return acm.count(key(a, b)) > 0;
   }
 
   ElementPtr makeElement(int owner, Geometry geom, const Eigen::Isometry3d& offset)
   {
     auto e = std::make_unique<Element>();
+    if (const auto* c = dynamic_cast<const fcl::Capsuled*>(geom.get()))
+    {
+      e->capsule_radius = c->radius;
+      e->half_length = 0.5 * c->lz;
+    }
+    else if (const auto* s = dynamic_cast<const fcl::Sphered*>(geom.get()))
+      e->capsule_radius = s->radius;
     e->owner = owner;
     e->geom = std::move(geom);
     e->offset = offset;
@@ -233,6 +271,11 @@ struct CollisionWorld::Impl
       e->place((e->anchor < 0 ? a.base : frames[e->anchor]) * e->anchor_to_link);
     if (a.held)
       a.held->place(frames[a.tip_segment] * a.held_in_tool);
+    a.aabb = a.elements.empty() ? fcl::AABBd() : a.elements.front()->obj->getAABB();
+    for (const auto& e : a.elements)
+      a.aabb += e->obj->getAABB();
+    if (a.held)
+      a.aabb += a.held->obj->getAABB();
     a.posed_at_q = (&q == &a.q);
   }
 
@@ -244,17 +287,63 @@ struct CollisionWorld::Impl
         pose(const_cast<Arm&>(arms[i]), arms[i].q);
   }
 
+  /// Distance between the axis segments of two capsules (or spheres).
+  static double segmentDistance(const Element& x, const Element& y)
+  {
+    const auto& tx = x.obj->getTransform();
+    const auto& ty = y.obj->getTransform();
+    const Eigen::Vector3d p1 = tx.translation(), d1 = tx.linear().col(2) * x.half_length;
+    const Eigen::Vector3d p2 = ty.translation(), d2 = ty.linear().col(2) * y.half_length;
+    // Closest points of segments p1 + s d1 and p2 + t d2, s, t in [-1, 1].
+    const Eigen::Vector3d r = p1 - p2;
+    const double a = d1.dot(d1), e = d2.dot(d2), f = d2.dot(r);
+    double s = 0.0, t = 0.0;
+    if (a <= 1e-12 && e <= 1e-12)
+      return r.norm();
+    if (a <= 1e-12)
+      t = std::clamp(f / e, -1.0, 1.0);
+    else
+    {
+      const double c = d1.dot(r);
+      if (e <= 1e-12)
+        s = std::clamp(-c / a, -1.0, 1.0);
+      else
+      {
+        const double b = d1.dot(d2), den = a * e - b * b;
+        s = den > 1e-12 ? std::clamp((b * f - c * e) / den, -1.0, 1.0) : 0.0;
+        t = (b * s + f) / e;
+        if (t < -1.0)
+        {
+          t = -1.0;
+          s = std::clamp((-b - c) / a, -1.0, 1.0);
+        }
+        else if (t > 1.0)
+        {
+          t = 1.0;
+          s = std::clamp((b - c) / a, -1.0, 1.0);
+        }
+      }
+    }
+    return (r + s * d1 - t * d2).norm();
+  }
+
   bool collide(const Element& x, const Element& y, std::vector<std::pair<std::string, std::string>>* out) const
   {
-    if (isAllowed(x.owner, y.owner))
-      return false;
-    if (!x.obj->getAABB().overlap(y.obj->getAABB()))
+    if (!x.obj->getAABB().overlap(y.obj->getAABB()) || isAllowed(x.owner, y.owner))
       return false;
     ++checks;
-    fcl::CollisionRequestd req;
-    fcl::CollisionResultd res;
-    if (fcl::collide(x.obj.get(), y.obj.get(), req, res) == 0)
-      return false;
+    if (x.capsule_radius >= 0.0 && y.capsule_radius >= 0.0)
+    {
+      if (segmentDistance(x, y) >= x.capsule_radius + y.capsule_radius)
+        return false;
+    }
+    else
+    {
+      fcl::CollisionRequestd req;
+      fcl::CollisionResultd res;
+      if (fcl::collide(x.obj.get(), y.obj.get(), req, res) == 0)
+        return false;
+    }
     if (out)
       out->emplace_back(owner_names[x.owner], owner_names[y.owner]);
     return true;
@@ -273,9 +362,10 @@ struct CollisionWorld::Impl
     return std::min(best, std::max(0.0, res.min_distance));
   }
 
-  /// Calls @p visit(element) for everything arm @p a may touch but its own elements.
+  /// Calls @p visit(element) for everything but arm @p a's own elements whose group's
+  /// bounding box meets @p probe (a robot's body, an arm, each obstacle and object).
   template <class F>
-  bool forEachOther(int a, F&& visit) const
+  bool forEachOther(int a, const fcl::AABBd& probe, F&& visit) const
   {
     for (const auto& [id, e] : obstacles)
       if (visit(*e))
@@ -286,12 +376,13 @@ struct CollisionWorld::Impl
     if (octree && visit(*octree))
       return true;
     for (const auto& r : robots)
-      for (const auto& e : r.body)
-        if (visit(*e))
-          return true;
+      if (probe.overlap(r.body_aabb))
+        for (const auto& e : r.body)
+          if (visit(*e))
+            return true;
     for (std::size_t i = 0; i < arms.size(); ++i)
     {
-      if (static_cast<int>(i) == a)
+      if (static_cast<int>(i) == a || !probe.overlap(arms[i].aabb))
         continue;
       for (const auto& e : arms[i].elements)
         if (visit(*e))
@@ -301,6 +392,12 @@ struct CollisionWorld::Impl
     }
     return false;
   }
+  /// An unbounded box, for visiting everything.
+  static fcl::AABBd everywhere()
+  {
+    const double big = 1e9;
+    return fcl::AABBd(fcl::Vector3d(-big, -big, -big), fcl::Vector3d(big, big, big));
+  }
 
   /// Arm @p a (already posed) against the rest and itself.
   bool check(int a, std::vector<std::pair<std::string, std::string>>* out) const
@@ -308,7 +405,7 @@ struct CollisionWorld::Impl
     const Arm& arm = arms[a];
     bool hit = false;
     auto own = [&](const Element& x) {
-      return forEachOther(a, [&](const Element& y) {
+      return forEachOther(a, x.obj->getAABB(), [&](const Element& y) {
         hit |= collide(x, y, out);
         return hit && !out;
       });
@@ -408,6 +505,7 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
       {
         auto e = w.makeElement(owner, s.geom, s.offset);
         e->place(base_pose * in_base);
+        robot.body_aabb = robot.body.empty() ? e->obj->getAABB() : robot.body_aabb + e->obj->getAABB();
         robot.body.push_back(std::move(e));
         robot.body_link_in_base.push_back(in_base);
       }
@@ -460,7 +558,7 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
     for (auto p = link->getParent(); p; p = p->getParent())
       if (has_geometry(p))
       {
-        w.acm.insert(Impl::key(w.ownerId(name + "/" + lname), w.ownerId(name + "/" + p->name)));
+        w.allowPair(w.ownerId(name + "/" + lname), w.ownerId(name + "/" + p->name), true);
         break;
       }
   }
@@ -505,15 +603,28 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
   }
   for (const auto& [k, count] : hits)
     if (count >= w.options.always_fraction * w.options.acm_samples)
-      w.acm.insert(k);
+      w.allowPair(static_cast<int>(k >> 32), static_cast<int>(k & 0xffffffffu), true);
 
   // The self-collision pairs left to test, per arm; and pose every arm at q = 0.
+  // Elements with no movable joint between them keep their relative pose: such a pair
+  // is in contact always (allowed above) or never, so it is not tested.
   for (int ai : robot.arms)
   {
     Impl::Arm& a = w.arms[ai];
+    // Rigid group of each chain segment: it changes at every movable joint.
+    const KDL::Chain& c = a.model->chain();
+    std::vector<int> rigid(c.getNrOfSegments());
+    int group = 0;
+    for (unsigned seg = 0; seg < c.getNrOfSegments(); ++seg)
+    {
+      group += c.getSegment(seg).getJoint().getType() != KDL::Joint::None;
+      rigid[seg] = group;
+    }
+    auto rigidOf = [&](const Impl::Element& e) { return e.anchor < 0 ? 0 : rigid[e.anchor]; };
     for (std::size_t x = 0; x < a.elements.size(); ++x)
       for (std::size_t y = x + 1; y < a.elements.size(); ++y)
-        if (!w.isAllowed(a.elements[x]->owner, a.elements[y]->owner))
+        if (rigidOf(*a.elements[x]) != rigidOf(*a.elements[y]) &&
+            !w.isAllowed(a.elements[x]->owner, a.elements[y]->owner))
           a.self_pairs.emplace_back(static_cast<int>(x), static_cast<int>(y));
     w.pose(a, a.q);
   }
@@ -548,7 +659,10 @@ void CollisionWorld::setBasePose(int r, const Eigen::Isometry3d& base_pose)
   Impl::Robot& robot = impl_->robots.at(r);
   robot.base = base_pose;
   for (std::size_t i = 0; i < robot.body.size(); ++i)
+  {
     robot.body[i]->place(base_pose * robot.body_link_in_base[i]);
+    robot.body_aabb = i == 0 ? robot.body[i]->obj->getAABB() : robot.body_aabb + robot.body[i]->obj->getAABB();
+  }
   for (int ai : robot.arms)
   {
     Impl::Arm& a = impl_->arms[ai];
@@ -634,7 +748,7 @@ void CollisionWorld::attach(int a, const std::string& id, const Shape& shape, co
   arm.held_shape = shape;
   arm.held_in_tool = object_in_tool;
   for (int g : arm.gripper_owners)
-    w.acm.insert(Impl::key(owner, g));
+    w.allowPair(owner, g, true);
   arm.posed_at_q = false;
 }
 
@@ -647,7 +761,7 @@ Eigen::Isometry3d CollisionWorld::detach(int a, bool keep_as_object)
   const Eigen::Isometry3d pose = toolPose(a, arm.q) * arm.held_in_tool;
   const int owner = arm.held->owner;
   for (int g : arm.gripper_owners)
-    w.acm.erase(Impl::key(owner, g));
+    w.allowPair(owner, g, false);
   arm.held.reset();
   if (keep_as_object)
     addObject(Obstacle{arm.held_id, arm.held_shape, pose});
@@ -662,17 +776,32 @@ bool CollisionWorld::holding(int a) const
 
 void CollisionWorld::allow(const std::string& a, const std::string& b, bool allowed)
 {
-  const auto k = Impl::key(impl_->ownerId(a), impl_->ownerId(b));
-  if (allowed)
-    impl_->acm.insert(k);
-  else
-    impl_->acm.erase(k);
+  const int x = impl_->ownerId(a), y = impl_->ownerId(b);
+  impl_->allowPair(x, y, allowed);
 }
 
 bool CollisionWorld::allowed(const std::string& a, const std::string& b) const
 {
   auto x = impl_->owner_ids.find(a), y = impl_->owner_ids.find(b);
   return x != impl_->owner_ids.end() && y != impl_->owner_ids.end() && impl_->isAllowed(x->second, y->second);
+}
+
+CollisionWorld::AllowedSnapshot CollisionWorld::allowedSnapshot() const
+{
+  return AllowedSnapshot{std::vector<std::uint64_t>(impl_->acm.begin(), impl_->acm.end())};
+}
+
+void CollisionWorld::restoreAllowed(const AllowedSnapshot& snapshot)
+{
+  Impl& w = *impl_;
+  w.acm = std::unordered_set<std::uint64_t>(snapshot.pairs.begin(), snapshot.pairs.end());
+  w.acm_n = 0;  // rebuilt by the next allowPair; until then lookups use the set
+  w.acm_flat.clear();
+  if (!snapshot.pairs.empty())
+  {
+    const auto k = snapshot.pairs.front();
+    w.allowPair(static_cast<int>(k >> 32), static_cast<int>(k & 0xffffffffu), true);
+  }
 }
 
 std::vector<std::string> CollisionWorld::gripperOwners(int a) const
@@ -717,7 +846,7 @@ double CollisionWorld::clearance(int a, const std::vector<double>& q) const
   w.pose(arm, q);
   double best = std::numeric_limits<double>::infinity();
   auto own = [&](const Impl::Element& x) {
-    w.forEachOther(a, [&](const Impl::Element& y) {
+    w.forEachOther(a, Impl::everywhere(), [&](const Impl::Element& y) {
       best = w.distance(x, y, best);
       return best <= 0.0;
     });
@@ -740,7 +869,7 @@ double CollisionWorld::pointClearance(const Eigen::Vector3d& p) const
   t.translation() = p;
   probe->place(t);
   double best = std::numeric_limits<double>::infinity();
-  w.forEachOther(-1, [&](const Impl::Element& y) {
+  w.forEachOther(-1, Impl::everywhere(), [&](const Impl::Element& y) {
     best = w.distance(*probe, y, best);
     return best <= 0.0;
   });

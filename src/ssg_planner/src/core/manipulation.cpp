@@ -64,12 +64,29 @@ const char* taskCodeName(TaskCode c)
 
 ManipulationPlanner::ManipulationPlanner(const World& world) : world_(world)
 {
-  reset();
+  build();
 }
 
 ManipulationPlanner::~ManipulationPlanner() = default;
 
 void ManipulationPlanner::reset()
+{
+  CollisionWorld& cw = *collision_;
+  for (std::size_t a = 0; a < collision_arm_.size(); ++a)
+  {
+    if (cw.holding(collision_arm_[a]))
+      cw.detach(collision_arm_[a], false);
+    cw.setConfiguration(collision_arm_[a], home_[a]);
+  }
+  for (const auto& o : world_.scene().objects)
+  {
+    cw.removeObject(o.name);
+    cw.addObject(Obstacle{o.name, o.shape, world_.objectPose(o.name)});
+  }
+  cw.restoreAllowed(allowed_);
+}
+
+void ManipulationPlanner::build()
 {
   const Scene& s = world_.scene();
   collision_ = std::make_unique<CollisionWorld>();
@@ -103,6 +120,7 @@ void ManipulationPlanner::reset()
     collision_->addObstacle(o);
   for (const auto& o : s.objects)
     collision_->addObject(Obstacle{o.name, o.shape, world_.objectPose(o.name)});
+  allowed_ = collision_->allowedSnapshot();
 }
 
 TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isometry3d& goal,
@@ -184,6 +202,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     ik.free_roll = true;
     ik.roll_axis = lateralOf(a);  // spins the approach about the object's axis
     ik.seed = opt.motion.seed;
+    if (planar(a))
+      ik.position_tolerance = 5e-3;  // a single-link arm reaches a circle only
     return ik;
   };
   auto allowGripper = [&](std::size_t a, bool on) {
@@ -230,6 +250,32 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     return found;
   };
 
+  // What the held object touches when arm a is at q (the table it stands on).
+  auto supports = [&](std::size_t a, const std::vector<double>& at) {
+    std::vector<std::string> out;
+    for (const auto& [x, y] : cw.contacts(collision_arm_[a], at))
+      if (x == owner && y != owner)
+        out.push_back(y);
+      else if (y == owner && x != owner)
+        out.push_back(x);
+    return out;
+  };
+  auto allowSupports = [&](const std::vector<std::string>& sup, bool on) {
+    for (const auto& o : sup)
+      if (o.rfind("obstacle/", 0) == 0 || o.rfind("object/", 0) == 0)
+        cw.allow(owner, o, on);
+  };
+  // The arm's configuration with its tool `lift` higher (world z), near `from`.
+  constexpr double LIFT = 0.05;
+  auto above = [&](std::size_t a, const std::vector<double>& from, std::vector<double>& q_up) {
+    Eigen::Isometry3d t = cw.toolPose(collision_arm_[a], from);
+    t.translation().z() += LIFT;
+    IkOptions ik = ikOptions(a);
+    ik.free_roll = false;
+    ik.collision_free = false;  // checked by the motion planner
+    return ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_up);
+  };
+
   // Stage 2: the primitive tasks (Algorithm 2, lines 6-7).
   const std::size_t first = static_cast<std::size_t>(tp.sequence.front());
   std::vector<double> q;
@@ -243,6 +289,19 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   const Eigen::Isometry3d grasp_first = cw.toolPose(collision_arm_[first], q).inverse() * start_pose;
   cw.attach(collision_arm_[first], object, body->shape, grasp_first);
   tp.events.push_back({GraspEvent::GRASP, static_cast<int>(first), time});
+  // Lift it off its support first.
+  {
+    const auto sup = supports(first, q);
+    std::vector<double> q_up;
+    if (!sup.empty() && !planar(first))
+    {
+      allowSupports(sup, true);
+      if (!above(first, q, q_up) || !move(first, q_up, r))
+        return finish(TaskCode::NO_IK_SOLUTION, world_.arms()[first].id + " cannot lift " + object);
+      addLeg(first, Leg::TRANSFER, "lift", r, grasp_first);
+      allowSupports(sup, false);
+    }
+  }
 
   Eigen::Isometry3d holding = grasp_first;
   for (std::size_t k = 0; k + 1 < tp.sequence.size(); ++k)
@@ -270,17 +329,17 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       ho.receiver_in_giver = giver_in_object.inverse() * toolInObject(b, -s, -sigma, -dir);
     }
     allowGripper(b, true);
-    const auto candidates =
-        meetPointCandidates(cw, na.center, na.arm.sphere.radius, nb.center, nb.arm.sphere.radius, ho.candidates);
+    const auto candidates = meetPointCandidates(cw, na.center, na.arm.sphere.radius, nb.center, nb.arm.sphere.radius,
+                                                ho.candidates, planar(a) && planar(b));
+    if (planar(a) || planar(b))
+      ho.position_tolerance = 5e-3;
     const Handoff h = solveHandoff(cw, ca, cb, candidates, ho);
     t_meet += ms(tm, Clock::now());
     if (!h.ok)
       return finish(TaskCode::NO_MEET_POINT, "no feasible handoff between " + world_.arms()[a].id + " and " +
                                                  world_.arms()[b].id + " (" + h.why() + ")");
-    // The giver brings the object; the receiver comes to take it, grippers facing.
-    if (!move(a, h.giver_q, r))
-      return finish(fromPlan(r.code), world_.arms()[a].id + " to the meet point: " + r.message);
-    addLeg(a, Leg::TRANSFER, "to meet point", r, holding);
+    // The giver brings the object and the receiver comes to take it, grippers facing;
+    // when the receiver stands in the giver's way, it goes first (prioritised planning).
     std::vector<std::pair<std::string, std::string>> hands;
     for (const auto& ga : cw.gripperOwners(ca))
       for (const auto& gb : cw.gripperOwners(cb))
@@ -289,9 +348,23 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
           cw.allow(ga, gb);
           hands.emplace_back(ga, gb);
         }
-    if (!move(b, h.receiver_q, r))
-      return finish(fromPlan(r.code), world_.arms()[b].id + " to receive: " + r.message);
-    addLeg(b, Leg::TRANSIT, "receive", r, Eigen::Isometry3d::Identity());
+    const bool receiver_first = cw.inCollision(ca, h.giver_q);
+    for (int step = 0; step < 2; ++step)
+    {
+      const bool giver_now = (step == 0) != receiver_first;
+      if (giver_now)
+      {
+        if (!move(a, h.giver_q, r))
+          return finish(fromPlan(r.code), world_.arms()[a].id + " to the meet point: " + r.message);
+        addLeg(a, Leg::TRANSFER, "to meet point", r, holding);
+      }
+      else
+      {
+        if (!move(b, h.receiver_q, r))
+          return finish(fromPlan(r.code), world_.arms()[b].id + " to receive: " + r.message);
+        addLeg(b, Leg::TRANSIT, "receive", r, Eigen::Isometry3d::Identity());
+      }
+    }
     const Eigen::Isometry3d object_pose = cw.toolPose(ca, h.giver_q) * holding;
     tp.meet_points.push_back(object_pose.translation());
     cw.detach(ca, false);
@@ -311,13 +384,64 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
 
   const std::size_t last = static_cast<std::size_t>(tp.sequence.back());
   const int cl = collision_arm_[last];
-  // Place: the tool where the held object sits at the goal (any turn about the vertical).
-  if (!solveTool(last, goal, holding.inverse(), q))
-    return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
-                                                " at the goal");
-  if (!move(last, q, r))
-    return finish(fromPlan(r.code), world_.arms()[last].id + " place: " + r.message);
-  addLeg(last, Leg::TRANSFER, "place", r, holding);
+  // Place: the tool where the held object sits at the goal (any turn about the
+  // vertical), reached from just above it; a planar arm puts it down where it is.
+  if (planar(last))
+  {
+    if (!solveTool(last, goal, holding.inverse(), q))
+      return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
+                                                  " at the goal");
+    if (!move(last, q, r))
+      return finish(fromPlan(r.code), world_.arms()[last].id + " place: " + r.message);
+    addLeg(last, Leg::TRANSFER, "place", r, holding);
+  }
+  else
+  {
+    const std::vector<double> here = cw.configuration(cl);
+    bool found = false;
+    std::vector<std::string> sup;
+    std::vector<double> q_up;
+    for (int attempt = 0; attempt < 3 && !found; ++attempt)
+    {
+      std::vector<double> q_place;
+      // Without the support: the held object rests on it at the goal.
+      cw.setConfiguration(cl, here);
+      IkOptions probe = ikOptions(last);
+      probe.collision_free = false;
+      probe.seed = opt.motion.seed + 101 * static_cast<std::uint64_t>(attempt);
+      probe.restarts = 60;
+      const ArmPlanner p(cw, cl);
+      for (int flip = 0; flip < 2 && !found; ++flip)
+      {
+        Eigen::Isometry3d op = goal;
+        if (flip)
+          op.linear() = op.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+        if (!p.ik(op * holding.inverse(), here, probe, q_place))
+          continue;
+        sup = supports(last, q_place);
+        allowSupports(sup, true);
+        const bool free_here = !cw.inCollision(cl, q_place);
+        const bool up_ok = free_here && above(last, q_place, q_up);
+        allowSupports(sup, false);
+        if (up_ok && !cw.inCollision(cl, q_up))
+        {
+          q = q_place;
+          found = true;
+        }
+      }
+    }
+    if (!found)
+      return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
+                                                  " at the goal");
+    if (!move(last, q_up, r))
+      return finish(fromPlan(r.code), world_.arms()[last].id + " to the goal: " + r.message);
+    addLeg(last, Leg::TRANSFER, "to goal", r, holding);
+    allowSupports(sup, true);
+    if (!move(last, q, r))
+      return finish(fromPlan(r.code), world_.arms()[last].id + " place: " + r.message);
+    addLeg(last, Leg::TRANSFER, "place", r, holding);
+    allowSupports(sup, false);
+  }
   cw.detach(cl, true);
   tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(last), time});
   allowGripper(last, true);

@@ -106,7 +106,7 @@ std::string Handoff::why() const
 }
 
 std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, const Eigen::Vector3d& ca, double ra,
-                                                 const Eigen::Vector3d& cb, double rb, int count)
+                                                 const Eigen::Vector3d& cb, double rb, int count, bool in_plane)
 {
   const Eigen::Vector3d delta = cb - ca;
   const double d = delta.norm();
@@ -125,7 +125,7 @@ std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, co
   const Eigen::Vector3d v1 = u.cross(v2).normalized();
   points.push_back(c);
   for (double f : {0.2, 0.4, 0.6, 0.8, 0.95, 0.999})
-    for (int k = 0; k < 24; ++k)
+    for (int k = 0; k < 24; k += in_plane ? 12 : 1)
     {
       const double t = 2 * M_PI * k / 24;
       points.push_back(c + f * rho * (std::cos(t) * v1 + std::sin(t) * v2));
@@ -174,6 +174,7 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
   const Eigen::Vector3d axis_line =
       (world.toolPose(receiver, qb0).translation() - world.toolPose(giver, qa0).translation()).normalized();
   int found = 0;
+  double best_clearance = 0.0, best_travel = 0.0;
   for (const auto& p : candidates)
   {
     ++h.tried;
@@ -278,8 +279,17 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
       continue;
     }
     ++found;
-    if (!h.ok || std::min(ca, cb) > h.clearance)
+    // The most clearance (to the centimetre), then the least joint motion from where the arms are.
+    double travel = 0.0;
+    for (std::size_t j = 0; j < qa.size(); ++j)
+      travel += std::abs(qa[j] - qa0[j]);
+    for (std::size_t j = 0; j < qb.size(); ++j)
+      travel += std::abs(qb[j] - qb0[j]);
+    const double cl = std::round(std::min(ca, cb) * 100.0) / 100.0;
+    if (!h.ok || cl > best_clearance || (cl == best_clearance && travel < best_travel))
     {
+      best_clearance = cl;
+      best_travel = travel;
       h.ok = true;
       h.giver_q = qa;
       h.receiver_q = qb;

@@ -1,0 +1,244 @@
+// The integration layer end to end on the thesis scenes, with every plan re-checked
+// here: each leg continuous and within the limits, collision-free at fine steps with the
+// other arms where the plan has them, legs joined, the object handed over where the plan
+// says and put within 1 cm of its goal.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "ssg_core/manipulation.h"
+#include "test_helpers.h"
+
+namespace
+{
+ssg::World load(const std::string& name)
+{
+  ssg::WorldOptions o;
+  o.cache_dir = ssg_test::tempDir() + "/reach";
+  return ssg::World::load(ssg_test::scenesDir() + "/" + name + ".yaml", o);
+}
+
+/// Replays @p tp in a fresh collision world of the scene and checks it.
+void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eigen::Isometry3d& goal)
+{
+  ssg::ManipulationPlanner replay(world);  // only for its freshly built collision world
+  ssg::CollisionWorld& cw = replay.collisionWorld();
+  const std::string owner = "object/" + tp.object;
+  // Contact with the object is the gripper's job; the two grippers meet at a handoff.
+  // (Granted again after every grasp and release, which change the object's pairs.)
+  auto grant = [&] {
+    for (std::size_t a = 0; a < world.arms().size(); ++a)
+      for (const auto& g : cw.gripperOwners(replay.collisionArm(a)))
+      {
+        cw.allow(g, owner);
+        for (std::size_t b = 0; b < world.arms().size(); ++b)
+          if (b != a)
+            for (const auto& h : cw.gripperOwners(replay.collisionArm(b)))
+              cw.allow(g, h);
+      }
+  };
+  grant();
+  std::map<int, std::vector<double>> at;  // each arm's configuration as the plan goes
+  for (std::size_t a = 0; a < world.arms().size(); ++a)
+    at[static_cast<int>(a)] = replay.home(a);
+  int holder = -1;
+  Eigen::Isometry3d held_in_tool = Eigen::Isometry3d::Identity();
+  std::size_t next_event = 0, meet = 0;
+  double last_end = 0.0;
+  for (const auto& leg : tp.legs)
+  {
+    SCOPED_TRACE(world.arms()[leg.arm].id + " " + leg.purpose);
+    const int arm = replay.collisionArm(leg.arm);
+    const auto& model = cw.armModel(arm);
+    const auto& tr = leg.trajectory;
+    ASSERT_GE(tr.q.size(), 1u);
+    EXPECT_GE(leg.start_time, last_end - 1e-9) << "legs overlap in time";
+    last_end = leg.start_time + tr.duration();
+    // The leg starts where the arm is.
+    for (std::size_t j = 0; j < model.dof(); ++j)
+      EXPECT_NEAR(tr.q.front()[j], at[leg.arm][j], 1e-9);
+    // Events up to the leg's start.
+    while (next_event < tp.events.size() && tp.events[next_event].time <= leg.start_time + 1e-9)
+    {
+      const auto& ev = tp.events[next_event++];
+      const int ca = replay.collisionArm(ev.arm);
+      if (ev.kind == ssg::GraspEvent::GRASP)
+      {
+        const Eigen::Isometry3d object_pose =
+            holder >= 0 ? cw.toolPose(replay.collisionArm(holder), at[holder]) * held_in_tool
+                        : world.objectPose(tp.object);
+        if (holder >= 0)
+        {
+          // A handoff: the object is where the plan says the meet point is.
+          ASSERT_LT(meet, tp.meet_points.size());
+          EXPECT_LT((object_pose.translation() - tp.meet_points[meet++]).norm(), 0.01);
+          cw.detach(replay.collisionArm(holder), false);
+        }
+        const Eigen::Isometry3d tool = cw.toolPose(ca, at[ev.arm]);
+        // The gripper holds the object where its plan grasp says (checked on its transfer legs).
+        held_in_tool = tool.inverse() * object_pose;
+        cw.removeObject(tp.object);
+        cw.attach(ca, tp.object, world.scene().object(tp.object)->shape, held_in_tool);
+        holder = ev.arm;
+      }
+      else if (ev.arm == holder && !cw.holding(ca))
+        holder = -1;
+      else if (ev.arm == holder)
+      {
+        const Eigen::Isometry3d put = cw.detach(ca, true);
+        EXPECT_LT((put.translation() - goal.translation()).norm(), 0.01) << "object not at its goal";
+        holder = -1;
+      }
+      grant();
+    }
+    if (leg.kind == ssg::Leg::TRANSFER)
+    {
+      EXPECT_EQ(holder, leg.arm) << "a transfer leg by an arm that holds nothing";
+      EXPECT_TRUE(leg.grasp.isApprox(held_in_tool, 1e-6)) << "the leg's grasp is not the one taken";
+    }
+    // Supports: lifting off and putting down touch the table.
+    const bool on_support = leg.purpose == "lift" || leg.purpose == "place";
+    std::vector<std::string> granted;
+    if (on_support)
+      for (const auto& o : world.graph().obstacles())
+        if (!cw.allowed(owner, "obstacle/" + o.id))
+        {
+          cw.allow(owner, "obstacle/" + o.id);
+          granted.push_back("obstacle/" + o.id);
+        }
+    for (std::size_t k = 0; k < tr.q.size(); ++k)
+    {
+      EXPECT_TRUE(model.withinLimits(tr.q[k], 1e-9)) << "point " << k << " outside the limits";
+      if (k == 0)
+        continue;
+      const double dt = tr.t[k] - tr.t[k - 1];
+      ASSERT_GT(dt, 0.0);
+      double step = 0.0;
+      for (std::size_t j = 0; j < model.dof(); ++j)
+      {
+        const double d = std::abs(tr.q[k][j] - tr.q[k - 1][j]);
+        EXPECT_LE(d / dt, model.limits()[j].velocity * (1 + 1e-6)) << "joint " << j << " too fast";
+        step = std::max(step, d);
+      }
+      const int n = std::max(1, static_cast<int>(std::ceil(step / 0.005)));
+      for (int i = 1; i <= n; ++i)
+      {
+        std::vector<double> q(model.dof());
+        for (std::size_t j = 0; j < q.size(); ++j)
+          q[j] = tr.q[k - 1][j] + (tr.q[k][j] - tr.q[k - 1][j]) * i / n;
+        const auto c = cw.contacts(arm, q);
+        ASSERT_TRUE(c.empty()) << "contact " << c.front().first << " - " << c.front().second << " at t "
+                               << leg.start_time + tr.t[k];
+      }
+    }
+    for (const auto& g : granted)
+      cw.allow(owner, g, false);
+    at[leg.arm] = tr.q.back();
+    cw.setConfiguration(arm, at[leg.arm]);
+  }
+  // The last release puts the object at its goal.
+  while (next_event < tp.events.size())
+  {
+    const auto& ev = tp.events[next_event++];
+    if (ev.kind == ssg::GraspEvent::RELEASE && ev.arm == holder)
+    {
+      const Eigen::Isometry3d put = cw.detach(replay.collisionArm(ev.arm), true);
+      EXPECT_LT((put.translation() - goal.translation()).norm(), 0.01) << "object not at its goal";
+      holder = -1;
+    }
+  }
+  EXPECT_EQ(holder, -1) << "the object was never put down";
+  EXPECT_EQ(meet, tp.meet_points.size());
+}
+
+std::vector<std::string> ids(const ssg::World& w, const std::vector<int>& v)
+{
+  std::vector<std::string> out;
+  for (int i : v)
+    out.push_back(w.arms()[i].id);
+  return out;
+}
+}  // namespace
+
+TEST(Manipulation, MovoHandoffOverOneHundredSeeds)
+{
+  const ssg::World world = load("movo_two_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  int ok = 0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed)
+  {
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    o.motion.time_limit = 5.0;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    if (!tp.ok())
+    {
+      ADD_FAILURE() << "seed " << seed << ": " << ssg::taskCodeName(tp.code) << ": " << tp.message;
+      continue;
+    }
+    ++ok;
+    EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"movo/left", "movo/right"}));
+    ASSERT_EQ(tp.meet_points.size(), 1u);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expectSoundPlan(world, tp, task.goal);
+  }
+  EXPECT_GE(ok, 98);
+}
+
+TEST(Manipulation, SixArmRingFollowsTheGraph)
+{
+  const ssg::World world = load("planar_6arm");
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  const auto predicted = ssg::shortestSequence(world.graph(), world.objectPose(task.object).translation(),
+                                               task.goal.translation(), world.searchMethod());
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+  {
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    EXPECT_EQ(tp.sequence, predicted.arms);
+    EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"r1/arm", "r6/arm", "r5/arm"}));
+    expectSoundPlan(world, tp, task.goal);
+  }
+}
+
+TEST(Manipulation, GroceryThroughThreeArms)
+{
+  const ssg::World world = load("grocery_four_arms");
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  ssg::ManipulationOptions o;
+  const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+  ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+  EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"fanuc_a/arm", "fanuc_b/arm", "movo/right"}));
+  EXPECT_EQ(tp.meet_points.size(), 2u);
+  expectSoundPlan(world, tp, task.goal);
+}
+
+TEST(Manipulation, BadInputHasItsOwnCode)
+{
+  const ssg::World world = load("planar_3arm");
+  ssg::ManipulationPlanner planner(world);
+  ssg::ManipulationOptions o;
+  o.motion.time_limit = 0.5;
+  auto at = [](double x, double y, double z) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = Eigen::Vector3d(x, y, z);
+    return t;
+  };
+  EXPECT_EQ(planner.plan("mug", at(1.299, 0, 0), o).code, ssg::TaskCode::UNKNOWN_OBJECT);
+  EXPECT_EQ(planner.plan("puck", at(NAN, 0, 0), o).code, ssg::TaskCode::INVALID_INPUT);
+  EXPECT_EQ(planner.plan("puck", at(5, 5, 0), o).code, ssg::TaskCode::NO_GOAL_ARM);
+  // Inside r3's reach sphere but not on its tool circle: no arm configuration puts it there.
+  EXPECT_EQ(planner.plan("puck", at(1.1, 0, 0), o).code, ssg::TaskCode::NO_IK_SOLUTION);
+  // The planner still serves after the failures.
+  EXPECT_TRUE(planner.plan("puck", at(1.299, 0, 0), o).ok());
+
+  const ssg::World far = load("planar_parallel");  // the two pairs share no workspace
+  ssg::ManipulationPlanner p2(far);
+  const auto tp = p2.plan("o1", at(0.6, -0.15, 0), o);
+  EXPECT_EQ(tp.code, ssg::TaskCode::DISCONNECTED) << tp.message;
+}
