@@ -1,10 +1,17 @@
 // Benchmark of the handoff planner: for each scene, planning time (median, 95th
 // percentile) and success over seeds, end to end (sequence, meet points, every leg's
 // motion, simplification and timing). Fixed seeds 1..N.
-// Usage: bench_plan [--seeds N] [--time-limit T] SCENE.yaml...
+// The centralised baseline (every leg in the composite joint space of the sequence's
+// arms) runs side by side on the same seeds. --chains also plans along rows of 2..8
+// planar 3-DOF arms (links 0.3 0.3 0.15 m, 0.9 m apart), object at one end, goal at
+// the other.
+// Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX --chain-seeds N --robots-dir DIR]
+//                   [--csv OUT.csv] SCENE.yaml...
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -22,12 +29,64 @@ double percentile(std::vector<double> v, double p)
   const std::size_t hi = std::min(v.size() - 1, lo + 1);
   return v[lo] + (idx - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
+
+struct Stats
+{
+  std::vector<double> total, mp, motion;
+  int ok = 0, runs = 0;
+};
+
+Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool centralized)
+{
+  ssg::ManipulationPlanner planner(world);
+  Stats st;
+  for (int s = 1; s <= seeds; ++s)
+  {
+    ssg::ManipulationOptions o;
+    o.motion.seed = static_cast<std::uint64_t>(s);
+    o.motion.time_limit = time_limit;
+    o.centralized = centralized;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto tp = planner.plan(task.object, task.goal, o);
+    st.total.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    st.mp.push_back(tp.t_meet_points);
+    st.motion.push_back(tp.t_motion);
+    st.ok += tp.ok();
+    ++st.runs;
+  }
+  return st;
+}
+
+void row(const std::string& scene, const std::string& task, const char* planner, const Stats& st, std::FILE* csv,
+         int arms)
+{
+  std::printf("| %s | %s | %s | %d | %.0f %% | %.2f | %.2f | %.2f | %.2f |\n", scene.c_str(), task.c_str(), planner,
+              st.runs, 100.0 * st.ok / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95),
+              percentile(st.mp, 0.5), percentile(st.motion, 0.5));
+  std::fflush(stdout);
+  if (csv)
+    std::fprintf(csv, "%s,%s,%s,%d,%d,%.4f,%.4f,%.4f\n", scene.c_str(), task.c_str(), planner, arms, st.runs,
+                 static_cast<double>(st.ok) / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95));
+}
+
+std::string chainScene(int n)
+{
+  std::string s = "name: chain_" + std::to_string(n) + "\ngraph: {reach_model: sphere, weight: hops}\nrobots:\n";
+  for (int i = 0; i < n; ++i)
+    s += "  - name: r" + std::to_string(i + 1) + "\n    model: planar_arm\n    args: {links: \"0.3 0.3 0.15\"}\n" +
+         "    base_pose: {xyz: [" + std::to_string(0.9 * i) + ", 0.0, 0.0]}\n" +
+         "    arms:\n      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [1.5707963, 0, 0]}\n";
+  s += "objects:\n  - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [-0.6, 0.0, 0.0]}}\n";
+  s += "tasks:\n  - {name: carry, object: puck, goal: {xyz: [" + std::to_string(0.9 * (n - 1) + 0.6) + ", 0.0, 0.0]}}\n";
+  return s;
+}
 }  // namespace
 
 int main(int argc, char** argv)
 {
-  int seeds = 50;
+  int seeds = 50, chains = 0, chain_seeds = 10;
   double time_limit = 5.0;
+  std::string robots_dir, csv_path;
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i)
   {
@@ -36,37 +95,52 @@ int main(int argc, char** argv)
       seeds = std::stoi(argv[++i]);
     else if (a == "--time-limit" && i + 1 < argc)
       time_limit = std::stod(argv[++i]);
+    else if (a == "--chains" && i + 1 < argc)
+      chains = std::stoi(argv[++i]);
+    else if (a == "--chain-seeds" && i + 1 < argc)
+      chain_seeds = std::stoi(argv[++i]);
+    else if (a == "--robots-dir" && i + 1 < argc)
+      robots_dir = argv[++i];
+    else if (a == "--csv" && i + 1 < argc)
+      csv_path = argv[++i];
     else
       scenes.push_back(a);
   }
-  std::printf("| scene | task | planner | seeds | success | median [ms] | p95 [ms] | meet points median [ms] | motion median [ms] |\n");
+  std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
+  if (csv)
+    std::fprintf(csv, "scene,task,planner,arms,runs,success,median_ms,p95_ms\n");
+  std::printf("Time limit %.1f s per motion; times are end to end per task (sequence, meet points, every leg).\n\n",
+              time_limit);
+  std::printf("| scene | task | planner | seeds | success | median [ms] | p95 [ms] | meet points median [ms] | motion "
+              "median [ms] |\n");
   std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& file : scenes)
   {
     const ssg::World world = ssg::World::load(file);
-    ssg::ManipulationPlanner planner(world);
     for (const auto& task : world.scene().tasks)
     {
-      std::vector<double> total, mp, motion;
-      int ok = 0;
-      for (int s = 1; s <= seeds; ++s)
-      {
-        ssg::ManipulationOptions o;
-        o.motion.seed = static_cast<std::uint64_t>(s);
-        o.motion.time_limit = time_limit;
-        const auto t0 = std::chrono::steady_clock::now();
-        const auto tp = planner.plan(task.object, task.goal, o);
-        const double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        total.push_back(t);
-        mp.push_back(tp.t_meet_points);
-        motion.push_back(tp.t_motion);
-        ok += tp.ok();
-      }
-      std::printf("| %s | %s | ssg | %d | %.0f %% | %.2f | %.2f | %.2f | %.2f |\n", world.scene().name.c_str(),
-                  task.name.c_str(), seeds, 100.0 * ok / seeds, percentile(total, 0.5), percentile(total, 0.95),
-                  percentile(mp, 0.5), percentile(motion, 0.5));
-      std::fflush(stdout);
+      const int arms = static_cast<int>(world.arms().size());
+      row(world.scene().name, task.name, "ssg", run(world, task, seeds, time_limit, false), csv, arms);
+      row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, arms);
     }
   }
+  if (chains >= 2)
+  {
+    const auto dir = std::filesystem::temp_directory_path() / "ssg_bench_chains";
+    std::filesystem::create_directories(dir);
+    for (int n = 2; n <= chains; ++n)
+    {
+      const auto file = dir / ("chain_" + std::to_string(n) + ".yaml");
+      std::ofstream(file) << chainScene(n);
+      ssg::WorldOptions wo;
+      wo.robots_dir = robots_dir;
+      const ssg::World world = ssg::World::load(file.string(), wo);
+      const auto& task = world.scene().tasks.at(0);
+      row(world.scene().name, task.name, "ssg", run(world, task, chain_seeds, time_limit, false), csv, n);
+      row(world.scene().name, task.name, "centralized", run(world, task, chain_seeds, time_limit, true), csv, n);
+    }
+  }
+  if (csv)
+    std::fclose(csv);
   return 0;
 }

@@ -12,7 +12,7 @@ namespace
 int usage()
 {
   std::cerr << "usage: ssg_plan --scene FILE [--task N] [--planner rrtconnect|rrtstar] [--seed S]\n"
-               "                [--time-limit T] [--json OUT.json] [--robots-dir DIR]\n";
+               "                [--time-limit T] [--baseline centralized] [--json OUT.json] [--robots-dir DIR]\n";
   return 2;
 }
 }  // namespace
@@ -46,6 +46,12 @@ int main(int argc, char** argv)
         opt.motion.seed = std::stoull(argv[++i]);
       else if (a == "--time-limit" && has)
         opt.motion.time_limit = std::stod(argv[++i]);
+      else if (a == "--baseline" && has)
+      {
+        if (std::string(argv[++i]) != "centralized")
+          return usage();
+        opt.centralized = true;
+      }
       else if (a == "--json" && has)
         json = argv[++i];
       else if (a == "--robots-dir" && has)

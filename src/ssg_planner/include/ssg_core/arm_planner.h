@@ -102,4 +102,19 @@ private:
   const CollisionWorld& world_;
   int arm_;
 };
+/// The centralised baseline: several arms planned together in their composite joint
+/// space, with the same collision checker (for the benchmark and `--baseline centralized`).
+class CompositePlanner
+{
+public:
+  /// Plans for @p arms of @p world; the world's configurations are put back after each plan.
+  CompositePlanner(CollisionWorld& world, std::vector<int> arms);
+  /// @p start and @p goal hold every arm's joint values in the order of the arms.
+  PlanResult plan(const std::vector<double>& start, const std::vector<double>& goal, const PlanOptions& options) const;
+
+private:
+  bool valid(const std::vector<double>& x) const;
+  CollisionWorld& world_;
+  std::vector<int> arms_;
+};
 }  // namespace ssg

@@ -74,6 +74,10 @@ struct ManipulationOptions
 {
   PlanOptions motion;
   HandoffOptions handoff;  ///< candidates, clearance, tolerances (the geometry comes from the grasps)
+  /// The centralised baseline: every leg planned in the composite joint space of all the
+  /// arms of the sequence (the others must end where they started). For benchmarking:
+  /// a leg then records only its own arm's motion.
+  bool centralized = false;
 };
 
 /// Plans the tasks of a World's scene: builds the collision world from the scene (arms

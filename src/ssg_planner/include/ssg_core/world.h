@@ -56,6 +56,8 @@ public:
   /// Carries out a scripted disturbance on the graph: a base move, an obstacle added or
   /// removed, or an object moved (which changes objectPose, not the graph).
   GraphChanges apply(const DisturbanceSpec& disturbance);
+  /// How long building the graph took at load [ms].
+  double graphBuildMs() const { return graph_build_ms_; }
   /// The current pose of an object (the scene's, unless a disturbance moved it).
   const Eigen::Isometry3d& objectPose(const std::string& object) const;
 
@@ -63,6 +65,7 @@ private:
   Scene scene_;
   std::vector<Obstacle> obstacles_;
   std::map<std::string, Eigen::Isometry3d> object_poses_;
+  double graph_build_ms_ = 0.0;
   std::vector<WorldArm> arms_;
   SharedSpaceGraph graph_;
 };

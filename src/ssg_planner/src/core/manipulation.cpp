@@ -129,6 +129,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   const auto t0 = Clock::now();
   TaskPlan tp;
   tp.object = object;
+  tp.t_graph = world_.graphBuildMs();  // the D-SSG the plan uses, built at load and kept up to date
   double t_meet = 0.0, t_motion = 0.0;
   auto finish = [&](TaskCode code, std::string message) {
     tp.t_meet_points = t_meet;
@@ -227,7 +228,33 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     const auto tm = Clock::now();
     PlanOptions o = opt.motion;
     o.seed = opt.motion.seed * 31 + tp.legs.size();
-    r = ArmPlanner(cw, collision_arm_[a]).plan(cw.configuration(collision_arm_[a]), goal_q, o);
+    const ArmPlanner single(cw, collision_arm_[a]);
+    if (!opt.centralized || tp.sequence.size() < 2)
+      r = single.plan(cw.configuration(collision_arm_[a]), goal_q, o);
+    else
+    {
+      std::vector<int> arms;
+      std::vector<double> start, goal;
+      std::size_t offset = 0, at = 0;
+      for (int n : tp.sequence)
+      {
+        const int c = collision_arm_[n];
+        const auto& q_now = cw.configuration(c);
+        if (static_cast<std::size_t>(n) == a)
+          at = offset;
+        arms.push_back(c);
+        start.insert(start.end(), q_now.begin(), q_now.end());
+        const auto& q_goal = static_cast<std::size_t>(n) == a ? goal_q : q_now;
+        goal.insert(goal.end(), q_goal.begin(), q_goal.end());
+        offset += q_now.size();
+      }
+      r = CompositePlanner(cw, arms).plan(start, goal, o);
+      for (auto& x : r.path)
+        x = std::vector<double>(x.begin() + static_cast<long>(at),
+                                x.begin() + static_cast<long>(at + goal_q.size()));
+      if (r.ok())
+        r.trajectory = single.timeParameterize(r.path, o.acceleration, o.sample_period);
+    }
     t_motion += ms(tm, Clock::now());
     return r.ok();
   };
@@ -556,7 +583,7 @@ std::string planJson(const World& world, const ManipulationPlanner& planner, con
       j << "]}";
     }
     j << "]}";
-    t_graph += tp.t_graph;
+    t_graph = tp.t_graph;  // one graph serves every task
     t_seq += tp.t_sequence;
     t_mp += tp.t_meet_points;
     t_motion += tp.t_motion;

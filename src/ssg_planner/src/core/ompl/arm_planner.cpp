@@ -367,4 +367,115 @@ Trajectory ArmPlanner::timeParameterize(const std::vector<std::vector<double>>& 
   }
   return tr;
 }
+CompositePlanner::CompositePlanner(CollisionWorld& world, std::vector<int> arms) : world_(world), arms_(std::move(arms))
+{
+}
+
+bool CompositePlanner::valid(const std::vector<double>& x) const
+{
+  std::size_t k = 0;
+  std::vector<std::vector<double>> qs;
+  for (int a : arms_)
+  {
+    const std::size_t n = world_.armModel(a).dof();
+    qs.emplace_back(x.begin() + static_cast<long>(k), x.begin() + static_cast<long>(k + n));
+    k += n;
+  }
+  for (std::size_t i = 0; i < arms_.size(); ++i)
+    world_.setConfiguration(arms_[i], qs[i]);
+  for (std::size_t i = 0; i < arms_.size(); ++i)
+    if (world_.inCollision(arms_[i], qs[i]))
+      return false;
+  return true;
+}
+
+PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::vector<double>& goal,
+                                  const PlanOptions& o) const
+{
+  const auto t0 = Clock::now();
+  PlanResult r;
+  std::vector<std::vector<double>> saved;
+  for (int a : arms_)
+    saved.push_back(world_.configuration(a));
+  auto done = [&](PlanCode code, std::string msg) {
+    for (std::size_t i = 0; i < arms_.size(); ++i)
+      world_.setConfiguration(arms_[i], saved[i]);
+    r.code = code;
+    r.message = std::move(msg);
+    r.planning_time = std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
+  };
+  std::size_t n = 0;
+  for (int a : arms_)
+    n += world_.armModel(a).dof();
+  if (start.size() != n || goal.size() != n || !finite(start) || !finite(goal))
+    return done(PlanCode::INVALID_INPUT, "expected " + std::to_string(n) + " finite joint values");
+  if (!valid(start))
+    return done(PlanCode::START_IN_COLLISION, "the composite start is in collision");
+  if (!valid(goal))
+    return done(PlanCode::GOAL_IN_COLLISION, "the composite goal is in collision");
+
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
+  double extent2 = 0.0;
+  std::size_t k = 0;
+  for (int a : arms_)
+    for (const auto& l : world_.armModel(a).limits())
+    {
+      const double lo = l.continuous ? -M_PI : l.lower, hi = l.continuous ? M_PI : l.upper;
+      bounds.setLow(static_cast<unsigned>(k), std::min(lo, std::min(start[k], goal[k])));
+      bounds.setHigh(static_cast<unsigned>(k), std::max(hi, std::max(start[k], goal[k])));
+      extent2 += (hi - lo) * (hi - lo);
+      ++k;
+    }
+  space->setBounds(bounds);
+  const std::uint64_t seed = o.seed;
+  space->setStateSamplerAllocator(
+      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  std::vector<double> x(n);
+  si->setStateValidityChecker([this, &x, n](const ob::State* s) {
+    const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    x.assign(v, v + n);
+    return valid(x);
+  });
+  si->setStateValidityCheckingResolution(o.resolution / std::sqrt(extent2));
+  si->setup();
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> s(space), g(space);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    s[j] = start[j];
+    g[j] = goal[j];
+  }
+  pdef->setStartAndGoalStates(s, g);
+  if (si->checkMotion(s.get(), g.get()))
+    r.path = {start, goal};
+  else
+  {
+    ob::PlannerPtr planner;
+    if (o.planner == PlanOptions::RRT_STAR)
+      planner = std::make_shared<Seeded<og::RRTstar>>(si, seed);
+    else
+      planner = std::make_shared<Seeded<og::RRTConnect>>(si, seed);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const double left = o.time_limit - std::chrono::duration<double>(Clock::now() - t0).count();
+    if (planner->solve(ob::timedPlannerTerminationCondition(std::max(0.0, left))) != ob::PlannerStatus::EXACT_SOLUTION)
+      return done(PlanCode::TIMED_OUT, "no composite path within " + std::to_string(o.time_limit) + " s");
+    auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+    if (o.simplify)
+    {
+      SeededSimplifier simplifier(si, seed);
+      simplifier.reduceVertices(*path);
+      simplifier.shortcutPath(*path);
+    }
+    for (std::size_t i = 0; i < path->getStateCount(); ++i)
+    {
+      const double* v = path->getState(static_cast<unsigned>(i))->as<ob::RealVectorStateSpace::StateType>()->values;
+      r.path.emplace_back(v, v + n);
+    }
+  }
+  return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " composite waypoints");
+}
 }  // namespace ssg
