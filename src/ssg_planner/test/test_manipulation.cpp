@@ -21,7 +21,7 @@ ssg::World load(const std::string& name)
 /// Replays @p tp in a fresh collision world of the scene and checks it.
 void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eigen::Isometry3d& goal)
 {
-  ssg::ManipulationPlanner replay(world);  // only for its freshly built collision world
+  ssg::ManipulationPlanner replay(world, 0.0);  // its freshly built world, true shapes
   ssg::CollisionWorld& cw = replay.collisionWorld();
   const std::string owner = "object/" + tp.object;
   // Contact with the object is the gripper's job; the two grippers meet at a handoff.

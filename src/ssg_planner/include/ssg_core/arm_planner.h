@@ -34,7 +34,9 @@ struct PlanOptions
   double time_limit = 1.0;           ///< [s]
   std::uint64_t seed = 1;            ///< seeds the sampler, the planner and the simplifier
   bool simplify = true;
-  double resolution = 0.005;         ///< largest joint step between checked states [rad]
+  /// Largest joint step between checked states [rad]. With links padded by p (see
+  /// ManipulationPlanner) and a reach L, 2 p / L keeps the true shapes clear in between.
+  double resolution = 0.005;
   double acceleration = 1.0;         ///< joint acceleration limit [rad/s^2]
   double sample_period = 0.05;       ///< time between trajectory points [s]
 };

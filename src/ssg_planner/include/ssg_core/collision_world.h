@@ -32,6 +32,7 @@ public:
   struct Options
   {
     int acm_samples = 300;             ///< random configurations for the always-colliding test
+    double link_padding = 0.0;         ///< robot link shapes grow by this much all round [m]
     double always_fraction = 0.95;     ///< pairs colliding in this share of them are allowed
     std::uint64_t seed = 1;
   };

@@ -85,7 +85,11 @@ struct ManipulationOptions
 class ManipulationPlanner
 {
 public:
-  explicit ManipulationPlanner(const World& world);
+  /// @p link_padding grows the robot links for planning [m], so that motions checked
+  /// at a coarser PlanOptions::resolution stay clear of the true shapes in between
+  /// (measured: 1 cm with 0.015 rad plans the MOVO handoff 1.6 times faster, but grasps
+  /// near tables fail; 0 by default).
+  explicit ManipulationPlanner(const World& world, double link_padding = 0.0);
   ~ManipulationPlanner();
 
   /// Plans carrying @p object to @p goal (world frame). The collision world is put back
@@ -106,6 +110,7 @@ private:
   void reset();
 
   const World& world_;
+  double padding_;
   std::unique_ptr<CollisionWorld> collision_;
   std::vector<int> collision_arm_;
   std::vector<std::vector<double>> home_;

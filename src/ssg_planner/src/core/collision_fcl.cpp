@@ -58,7 +58,7 @@ struct LinkShape
 
 /// A link's collision elements, with a cylinder between two spheres of its radius at
 /// its ends merged into one capsule (our models' capsules).
-std::vector<LinkShape> linkShapes(const urdf::Link& link)
+std::vector<LinkShape> linkShapes(const urdf::Link& link, double pad = 0.0)
 {
   struct Raw
   {
@@ -94,7 +94,7 @@ std::vector<LinkShape> linkShapes(const urdf::Link& link)
     if (caps[0] && caps[1])
     {
       cyl.used = caps[0]->used = caps[1]->used = true;
-      out.push_back({std::make_shared<fcl::Capsuled>(c->radius, c->length), cyl.origin});
+      out.push_back({std::make_shared<fcl::Capsuled>(c->radius + pad, c->length), cyl.origin});
     }
   }
   for (auto& r : raw)
@@ -106,17 +106,17 @@ std::vector<LinkShape> linkShapes(const urdf::Link& link)
       case urdf::Geometry::BOX:
       {
         const auto* b = static_cast<const urdf::Box*>(r.g);
-        out.push_back({std::make_shared<fcl::Boxd>(b->dim.x, b->dim.y, b->dim.z), r.origin});
+        out.push_back({std::make_shared<fcl::Boxd>(b->dim.x + 2 * pad, b->dim.y + 2 * pad, b->dim.z + 2 * pad), r.origin});
         break;
       }
       case urdf::Geometry::CYLINDER:
       {
         const auto* c = static_cast<const urdf::Cylinder*>(r.g);
-        out.push_back({std::make_shared<fcl::Cylinderd>(c->radius, c->length), r.origin});
+        out.push_back({std::make_shared<fcl::Cylinderd>(c->radius + pad, c->length + 2 * pad), r.origin});
         break;
       }
       case urdf::Geometry::SPHERE:
-        out.push_back({std::make_shared<fcl::Sphered>(static_cast<const urdf::Sphere*>(r.g)->radius), r.origin});
+        out.push_back({std::make_shared<fcl::Sphered>(static_cast<const urdf::Sphere*>(r.g)->radius + pad), r.origin});
         break;
       default:
         break;  // meshes are not used by our models
@@ -482,7 +482,7 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
 
   for (const auto& [lname, link] : urdf.links_)
   {
-    const auto shapes = linkShapes(*link);
+    const auto shapes = linkShapes(*link, w.options.link_padding);
     if (shapes.empty())
       continue;
     const int owner = w.ownerId(name + "/" + lname);

@@ -62,7 +62,8 @@ const char* taskCodeName(TaskCode c)
   return "?";
 }
 
-ManipulationPlanner::ManipulationPlanner(const World& world) : world_(world)
+ManipulationPlanner::ManipulationPlanner(const World& world, double link_padding)
+  : world_(world), padding_(link_padding)
 {
   build();
 }
@@ -89,7 +90,9 @@ void ManipulationPlanner::reset()
 void ManipulationPlanner::build()
 {
   const Scene& s = world_.scene();
-  collision_ = std::make_unique<CollisionWorld>();
+  CollisionWorld::Options co;
+  co.link_padding = padding_;
+  collision_ = std::make_unique<CollisionWorld>(co);
   collision_arm_.assign(world_.arms().size(), -1);
   home_.assign(world_.arms().size(), {});
   approach_.assign(world_.arms().size(), Eigen::Vector3d::UnitZ());
