@@ -111,3 +111,32 @@ def test_json_recomputes_the_object_path(tmp_path, scene):
     assert len(ends) == len(task["meet_points"])
     for e, mp in zip(ends, task["meet_points"]):
         assert np.linalg.norm(e[:3, 3] - np.array(mp)) < 0.01
+
+
+SCENES = sorted((TOP / "config" / "scenes").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("scene", SCENES, ids=[p.stem for p in SCENES])
+def test_every_scene_plans(scene):
+    r = subprocess.run([str(PLAN), "--scene", str(scene), "--seed", "1"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert r.stdout.count(": SUCCESS:") == r.stdout.count("\ntask ") + r.stdout.startswith("task ")
+
+
+def test_centralized_baseline_from_the_cli(tmp_path):
+    out = tmp_path / "baseline.json"
+    r = subprocess.run([str(PLAN), "--scene", str(TOP / "config" / "scenes" / "planar_3arm.yaml"), "--baseline",
+                        "centralized", "--json", str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert json.loads(out.read_text())["tasks"][0]["result"] == "SUCCESS"
+
+
+def test_bad_arguments_and_tasks():
+    r = subprocess.run([str(PLAN), "--scene"], capture_output=True, text=True)
+    assert r.returncode == 2 and "usage:" in r.stderr
+    r = subprocess.run([str(PLAN), "--scene", str(TOP / "config" / "scenes" / "planar_3arm.yaml"), "--baseline", "x"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2
+    r = subprocess.run([str(PLAN), "--scene", str(TOP / "config" / "scenes" / "planar_3arm.yaml"), "--task", "7"],
+                       capture_output=True, text=True)
+    assert r.returncode == 1 and "--task 7 does not exist" in r.stderr

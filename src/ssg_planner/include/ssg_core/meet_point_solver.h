@@ -29,12 +29,22 @@ struct HandoffOptions
   std::uint64_t seed = 1;
 };
 
-struct Handoff
+/// Both arms' configurations at one feasible handoff.
+struct HandoffSolution
 {
-  bool ok = false;
   std::vector<double> giver_q, receiver_q;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< midpoint of the two tool points [m]
   double clearance = 0.0;                              ///< the arms' least clearance there [m]
+  double travel = 0.0;                                 ///< joint travel from where the arms are [rad]
+};
+
+struct Handoff
+{
+  bool ok = false;
+  /// The feasible handoffs found, best first: the most clearance (to the centimetre),
+  /// then the least joint travel. The caller falls back on the next when the arms
+  /// cannot move to one.
+  std::vector<HandoffSolution> solutions;
   int tried = 0;                                       ///< candidates tried
   /// Why candidates failed: no IK for the giver, for the receiver, the joint solve
   /// missed the handoff, a collision, too little clearance.

@@ -370,6 +370,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
                                                  world_.arms()[b].id + " (" + h.why() + ")");
     // The giver brings the object and the receiver comes to take it, grippers facing;
     // when the receiver stands in the giver's way, it goes first (prioritised planning).
+    // When the arms cannot get to a handoff, the next one is tried.
     std::vector<std::pair<std::string, std::string>> hands;
     for (const auto& ga : cw.gripperOwners(ca))
       for (const auto& gb : cw.gripperOwners(cb))
@@ -378,27 +379,48 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
           cw.allow(ga, gb);
           hands.emplace_back(ga, gb);
         }
-    const bool receiver_first = cw.inCollision(ca, h.giver_q);
-    for (int step = 0; step < 2; ++step)
+    const HandoffSolution* chosen = nullptr;
+    std::string failure;
+    const std::vector<double> qa_before = cw.configuration(ca), qb_before = cw.configuration(cb);
+    const std::size_t legs_before = tp.legs.size();
+    const double time_before = time;
+    TaskCode code = TaskCode::NO_MEET_POINT;
+    for (const auto& sol : h.solutions)
     {
-      const bool giver_now = (step == 0) != receiver_first;
-      if (giver_now)
+      const bool receiver_first = cw.inCollision(ca, sol.giver_q);
+      bool moved = true;
+      for (int step = 0; step < 2 && moved; ++step)
       {
-        if (!move(a, h.giver_q, r))
-          return finish(fromPlan(r.code), world_.arms()[a].id + " to the meet point: " + r.message);
-        addLeg(a, Leg::TRANSFER, "to meet point", r, holding);
+        const bool giver_now = (step == 0) != receiver_first;
+        if (giver_now && (moved = move(a, sol.giver_q, r)))
+          addLeg(a, Leg::TRANSFER, "to meet point", r, holding);
+        else if (!giver_now && (moved = move(b, sol.receiver_q, r)))
+          addLeg(b, Leg::TRANSIT, "receive", r, Eigen::Isometry3d::Identity());
+        if (!moved)
+        {
+          failure = world_.arms()[giver_now ? a : b].id + (giver_now ? " to the meet point: " : " to receive: ") +
+                    r.message;
+          code = fromPlan(r.code);
+        }
       }
-      else
+      if (moved)
       {
-        if (!move(b, h.receiver_q, r))
-          return finish(fromPlan(r.code), world_.arms()[b].id + " to receive: " + r.message);
-        addLeg(b, Leg::TRANSIT, "receive", r, Eigen::Isometry3d::Identity());
+        chosen = &sol;
+        break;
       }
+      // Back to where the arms were, for the next handoff.
+      tp.legs.resize(legs_before);
+      time = time_before;
+      cw.setConfiguration(ca, qa_before);
+      cw.setConfiguration(cb, qb_before);
     }
-    const Eigen::Isometry3d object_pose = cw.toolPose(ca, h.giver_q) * holding;
+    if (!chosen)
+      return finish(code, failure + " (" + std::to_string(h.solutions.size()) + " handoffs tried)");
+    const HandoffSolution& hs = *chosen;
+    const Eigen::Isometry3d object_pose = cw.toolPose(ca, hs.giver_q) * holding;
     tp.meet_points.push_back(object_pose.translation());
     cw.detach(ca, false);
-    holding = cw.toolPose(cb, h.receiver_q).inverse() * object_pose;
+    holding = cw.toolPose(cb, hs.receiver_q).inverse() * object_pose;
     cw.attach(cb, object, body->shape, holding);
     tp.events.push_back({GraspEvent::GRASP, static_cast<int>(b), time});
     tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(a), time});

@@ -174,7 +174,6 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
   const Eigen::Vector3d axis_line =
       (world.toolPose(receiver, qb0).translation() - world.toolPose(giver, qa0).translation()).normalized();
   int found = 0;
-  double best_clearance = 0.0, best_travel = 0.0;
   for (const auto& p : candidates)
   {
     ++h.tried;
@@ -279,28 +278,25 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
       continue;
     }
     ++found;
-    // The most clearance (to the centimetre), then the least joint motion from where the arms are.
-    double travel = 0.0;
+    HandoffSolution sol;
+    sol.giver_q = qa;
+    sol.receiver_q = qb;
+    Eigen::Isometry3d fa, fb;
+    prob.tools(x.data(), fa, fb);
+    sol.position = 0.5 * (fa.translation() + fb.translation());
+    sol.clearance = std::min(ca, cb);
     for (std::size_t j = 0; j < qa.size(); ++j)
-      travel += std::abs(qa[j] - qa0[j]);
+      sol.travel += std::abs(qa[j] - qa0[j]);
     for (std::size_t j = 0; j < qb.size(); ++j)
-      travel += std::abs(qb[j] - qb0[j]);
-    const double cl = std::round(std::min(ca, cb) * 100.0) / 100.0;
-    if (!h.ok || cl > best_clearance || (cl == best_clearance && travel < best_travel))
-    {
-      best_clearance = cl;
-      best_travel = travel;
-      h.ok = true;
-      h.giver_q = qa;
-      h.receiver_q = qb;
-      Eigen::Isometry3d fa, fb;
-      prob.tools(x.data(), fa, fb);
-      h.position = 0.5 * (fa.translation() + fb.translation());
-      h.clearance = std::min(ca, cb);
-    }
+      sol.travel += std::abs(qb[j] - qb0[j]);
+    h.solutions.push_back(std::move(sol));
+    h.ok = true;
     if (found >= o.feasible)
       break;
   }
+  auto rank = [](const HandoffSolution& s) { return std::make_pair(-std::round(s.clearance * 100.0), s.travel); };
+  std::stable_sort(h.solutions.begin(), h.solutions.end(),
+                   [&](const HandoffSolution& x, const HandoffSolution& y) { return rank(x) < rank(y); });
   return h;
 }
 }  // namespace ssg
