@@ -1,12 +1,13 @@
 <launch>
   <!-- The D-SSG of a scene: the scene's static bodies published as obstacles (until
-       perception exists), the dssg_node, and RViz with gui:=true.
+       perception exists), the dssg_node, the transfer planner, and RViz with gui:=true.
        roslaunch launch/dssg.launch scene:=$(pwd)/config/scenes/planar_6arm.yaml gui:=true -->
   <arg name="scene" doc="absolute path of the scene file"/>
   <arg name="robots_dir" default="" doc="robot models; empty: config/robots next to the scene"/>
   <arg name="gui" default="false" doc="start RViz"/>
   <arg name="update_rate" default="10.0" doc="how often mobile bases are looked up in tf [Hz]"/>
   <arg name="obstacles_from_scene" default="true" doc="publish the scene's bodies on obstacles"/>
+  <arg name="planner" default="true" doc="start the transfer planner (action plan_transfer)"/>
 
   <node if="$(arg obstacles_from_scene)" pkg="ssg_planner" type="scene_obstacles_node" name="scene_obstacles"
         output="screen">
@@ -18,6 +19,11 @@
     <param name="scene" value="$(arg scene)"/>
     <param name="robots_dir" value="$(arg robots_dir)"/>
     <param name="update_rate" value="$(arg update_rate)"/>
+  </node>
+
+  <node if="$(arg planner)" pkg="ssg_planner" type="transfer_planner_node" name="transfer_planner" output="screen">
+    <param name="scene" value="$(arg scene)"/>
+    <param name="robots_dir" value="$(arg robots_dir)"/>
   </node>
 
   <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../config/ssg.rviz"/>

@@ -1,11 +1,14 @@
 cmake_minimum_required(VERSION 3.10)
 project(ssg_msgs)
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs message_generation shape_msgs std_msgs)
+find_package(catkin REQUIRED COMPONENTS actionlib_msgs geometry_msgs message_generation shape_msgs std_msgs
+  trajectory_msgs)
 
 add_message_files(FILES
   ArmNode.msg
   ArmSequence.msg
+  ManipulationLeg.msg
+  ManipulationPlan.msg
   MeetPoint.msg
   Obstacle.msg
   ObstacleArray.msg
@@ -16,6 +19,9 @@ add_message_files(FILES
 add_service_files(FILES
   GetArmSequence.srv
 )
-generate_messages(DEPENDENCIES geometry_msgs shape_msgs std_msgs)
+add_action_files(FILES
+  PlanTransfer.action
+)
+generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs shape_msgs std_msgs trajectory_msgs)
 
-catkin_package(CATKIN_DEPENDS geometry_msgs message_runtime shape_msgs std_msgs)
+catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime shape_msgs std_msgs trajectory_msgs)

@@ -9,7 +9,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
-  geometry_msgs kdl_parser roscpp shape_msgs ssg_msgs std_msgs tf2 tf2_ros visualization_msgs)
+  actionlib geometry_msgs kdl_parser roscpp shape_msgs ssg_msgs std_msgs tf2 tf2_ros trajectory_msgs
+  visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
@@ -22,7 +23,8 @@ find_package(NLopt REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ssg_core
-  CATKIN_DEPENDS geometry_msgs kdl_parser roscpp shape_msgs ssg_msgs std_msgs tf2 tf2_ros visualization_msgs
+  CATKIN_DEPENDS actionlib geometry_msgs kdl_parser roscpp shape_msgs ssg_msgs std_msgs tf2 tf2_ros trajectory_msgs
+    visualization_msgs
   DEPENDS EIGEN3 orocos_kdl urdfdom OCTOMAP
 )
 
@@ -50,12 +52,15 @@ target_link_libraries(ssg_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES} ${kd
   fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES} NLopt::nlopt)
 
 # ---- ROS layer --------------------------------------------------------------------
-add_library(ssg_ros src/ros/conversions.cpp src/ros/dssg_node.cpp src/ros/markers.cpp)
+add_library(ssg_ros src/ros/conversions.cpp src/ros/dssg_node.cpp src/ros/markers.cpp src/ros/transfer_planner_node.cpp)
 target_link_libraries(ssg_ros ssg_core ${catkin_LIBRARIES})
 add_dependencies(ssg_ros ${catkin_EXPORTED_TARGETS})
 
 add_executable(dssg_node src/nodes/dssg_node_main.cpp)
 target_link_libraries(dssg_node ssg_ros)
+
+add_executable(transfer_planner_node src/nodes/transfer_planner_main.cpp)
+target_link_libraries(transfer_planner_node ssg_ros)
 
 add_executable(scene_obstacles_node src/nodes/scene_obstacles_node.cpp)
 target_link_libraries(scene_obstacles_node ssg_ros)
@@ -74,6 +79,7 @@ add_executable(bench_graph bench/bench_graph.cpp)
 target_link_libraries(bench_graph ssg_core)
 
 install(TARGETS bench_graph bench_plan dssg_node scene_obstacles_node ssg_core ssg_graph ssg_plan ssg_ros
+  transfer_planner_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -97,4 +103,5 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/dssg_node.test)
   add_rostest(test/dssg_launch.test)
+  add_rostest(test/transfer_planner.test)
 endif()

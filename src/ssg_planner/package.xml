@@ -12,7 +12,9 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>actionlib</depend>
   <depend>roscpp</depend>
+  <depend>trajectory_msgs</depend>
   <depend>ssg_msgs</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>

@@ -6,6 +6,7 @@
 #include <geometry_msgs/Pose.h>
 #include <ros/time.h>
 #include <ssg_msgs/ArmSequence.h>
+#include <ssg_msgs/ManipulationPlan.h>
 #include <ssg_msgs/MeetPoint.h>
 #include <ssg_msgs/ObstacleArray.h>
 #include <ssg_msgs/SharedSpaceGraph.h>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "ssg_core/graph.h"
+#include "ssg_core/manipulation.h"
 #include "ssg_core/sequence.h"
 
 namespace ssg
@@ -40,4 +42,9 @@ ssg_msgs::MeetPoint toMsg(const SharedSpaceGraph& graph, const MeetPoint& mp);
 /// @p out is left as it was.
 bool fromMsg(const ssg_msgs::ObstacleArray& msg, std::vector<Obstacle>& out, std::string& error);
 ssg_msgs::Obstacle toMsg(const Obstacle& obstacle);
+
+/// A task plan as a message: arm ids from @p world, one JointTrajectory per leg.
+ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& plan);
+/// The ssg_msgs/ResultCode value of a task code.
+int resultCode(TaskCode code);
 }  // namespace ssg

@@ -1,6 +1,7 @@
 #include "ssg_planner/conversions.h"
 
 #include <shape_msgs/SolidPrimitive.h>
+#include <ssg_msgs/ResultCode.h>
 
 #include <cmath>
 #include <map>
@@ -224,5 +225,54 @@ ssg_msgs::Obstacle toMsg(const Obstacle& o)
     case Shape::SPHERE: m.shape.type = SP::SPHERE; m.shape.dimensions = {d[0]}; break;
   }
   return m;
+}
+ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& tp)
+{
+  ssg_msgs::ManipulationPlan m;
+  m.object = tp.object;
+  for (int a : tp.sequence)
+    m.arm_sequence.push_back(world.arms()[a].id);
+  for (const auto& p : tp.meet_points)
+    m.meet_points.push_back(toMsg(p));
+  for (const auto& leg : tp.legs)
+  {
+    ssg_msgs::ManipulationLeg l;
+    l.arm = world.arms()[leg.arm].id;
+    l.kind = leg.kind == Leg::TRANSIT ? ssg_msgs::ManipulationLeg::TRANSIT : ssg_msgs::ManipulationLeg::TRANSFER;
+    l.purpose = leg.purpose;
+    l.grasp = toMsg(leg.grasp);
+    l.start_time = leg.start_time;
+    l.trajectory.joint_names = leg.trajectory.joint_names;
+    for (std::size_t k = 0; k < leg.trajectory.q.size(); ++k)
+    {
+      trajectory_msgs::JointTrajectoryPoint p;
+      p.positions = leg.trajectory.q[k];
+      p.time_from_start = ros::Duration(leg.trajectory.t[k]);
+      l.trajectory.points.push_back(p);
+    }
+    m.legs.push_back(l);
+  }
+  m.planning_time = tp.t_total / 1000.0;
+  return m;
+}
+
+int resultCode(TaskCode c)
+{
+  using R = ssg_msgs::ResultCode;
+  switch (c)
+  {
+    case TaskCode::SUCCESS: return R::SUCCESS;
+    case TaskCode::INVALID_INPUT: return R::INVALID_INPUT;
+    case TaskCode::NO_INIT_ARM: return R::NO_INIT_ARM;
+    case TaskCode::NO_GOAL_ARM: return R::NO_GOAL_ARM;
+    case TaskCode::DISCONNECTED: return R::DISCONNECTED;
+    case TaskCode::UNKNOWN_OBJECT: return R::UNKNOWN_OBJECT;
+    case TaskCode::START_IN_COLLISION: return R::START_IN_COLLISION;
+    case TaskCode::GOAL_IN_COLLISION: return R::GOAL_IN_COLLISION;
+    case TaskCode::NO_IK_SOLUTION: return R::NO_IK_SOLUTION;
+    case TaskCode::TIMED_OUT: return R::TIMED_OUT;
+    case TaskCode::NO_MEET_POINT: return R::NO_MEET_POINT;
+  }
+  return R::FAILURE;
 }
 }  // namespace ssg

@@ -1,0 +1,8 @@
+# A manipulation plan: the arms that carry the object, where they hand it over, and
+# each arm's motions in order. Legs do not overlap in time.
+
+string object                   # name of the object
+string[] arm_sequence           # arm ids, from the arm that picks to the arm that places
+geometry_msgs/Point[] meet_points  # held object's centre at each handoff, graph frame [m]
+ssg_msgs/ManipulationLeg[] legs
+float64 planning_time           # [s]

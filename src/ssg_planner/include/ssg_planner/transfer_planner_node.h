@@ -1,0 +1,65 @@
+#pragma once
+/// @file transfer_planner_node.h
+/// The integration node: an actionlib server that plans transfers (arm sequence, meet
+/// points, every arm's motion) on the latest D-SSG. Goals that arrive together are
+/// queued and planned one at a time; every goal ends with a status and a result code.
+///
+/// Parameters (private): scene (required), robots_dir.
+/// Action: plan_transfer (ssg_msgs/PlanTransfer).
+/// Subscribes: graph (ssg_msgs/SharedSpaceGraph: the arms' base poses),
+/// obstacles (ssg_msgs/ObstacleArray, in the graph frame).
+
+#include <actionlib/server/action_server.h>
+#include <ros/ros.h>
+#include <ssg_msgs/ObstacleArray.h>
+#include <ssg_msgs/PlanTransferAction.h>
+#include <ssg_msgs/SharedSpaceGraph.h>
+
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "ssg_core/manipulation.h"
+
+namespace ssg
+{
+class TransferPlannerNode
+{
+public:
+  /// @throws std::runtime_error when ~scene is missing or cannot be loaded.
+  TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~TransferPlannerNode();
+
+private:
+  using Server = actionlib::ActionServer<ssg_msgs::PlanTransferAction>;
+  using GoalHandle = Server::GoalHandle;
+
+  void readParameters();
+  void onGoal(GoalHandle gh);
+  void onCancel(GoalHandle gh);
+  void onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg);
+  void onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg);
+  void work();
+  void plan(GoalHandle gh);
+
+  ros::NodeHandle nh_, pnh_;
+  std::string scene_file_, robots_dir_;
+  std::optional<World> world_;
+  std::unique_ptr<ManipulationPlanner> planner_;  // rebuilt when the world changed
+  std::uint64_t graph_version_ = 0;
+  std::mutex world_mutex_;
+
+  std::deque<GoalHandle> queue_;
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  bool stopping_ = false;
+
+  ros::Subscriber graph_sub_, obstacle_sub_;
+  std::unique_ptr<Server> server_;
+  std::thread worker_;
+};
+}  // namespace ssg

@@ -1,0 +1,194 @@
+#include "ssg_planner/transfer_planner_node.h"
+
+#include <ssg_msgs/ResultCode.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "ssg_planner/conversions.h"
+
+namespace ssg
+{
+TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh)
+{
+  readParameters();
+  WorldOptions opts;
+  opts.robots_dir = robots_dir_;
+  try
+  {
+    world_.emplace(World::load(scene_file_, opts));
+  }
+  catch (const std::exception& e)
+  {
+    throw std::runtime_error(std::string("cannot load the scene: ") + e.what());
+  }
+  graph_version_ = world_->graph().version();
+  graph_sub_ = nh_.subscribe("graph", 1, &TransferPlannerNode::onGraph, this);
+  obstacle_sub_ = nh_.subscribe("obstacles", 1, &TransferPlannerNode::onObstacles, this);
+  worker_ = std::thread([this] { work(); });
+  server_ = std::make_unique<Server>(nh_, "plan_transfer", [this](GoalHandle gh) { onGoal(gh); },
+                                     [this](GoalHandle gh) { onCancel(gh); }, false);
+  server_->start();
+  ROS_INFO("transfer_planner: scene '%s', %zu arms, action %s", world_->scene().name.c_str(), world_->arms().size(),
+           nh_.resolveName("plan_transfer").c_str());
+}
+
+TransferPlannerNode::~TransferPlannerNode()
+{
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    stopping_ = true;
+  }
+  queue_cv_.notify_all();
+  if (worker_.joinable())
+    worker_.join();
+}
+
+void TransferPlannerNode::readParameters()
+{
+  if (!pnh_.getParam("scene", scene_file_) || scene_file_.empty())
+    throw std::runtime_error("required parameter ~scene (path of the scene file) is not set");
+  pnh_.param<std::string>("robots_dir", robots_dir_, "");
+}
+
+void TransferPlannerNode::onGoal(GoalHandle gh)
+{
+  gh.setAccepted("queued");
+  ssg_msgs::PlanTransferFeedback fb;
+  fb.stage = "queued";
+  gh.publishFeedback(fb);
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    queue_.push_back(gh);
+  }
+  queue_cv_.notify_one();
+}
+
+void TransferPlannerNode::onCancel(GoalHandle gh)
+{
+  std::lock_guard<std::mutex> lock(queue_mutex_);
+  for (auto it = queue_.begin(); it != queue_.end(); ++it)
+    if (*it == gh)
+    {
+      ssg_msgs::PlanTransferResult r;
+      r.result.val = ssg_msgs::ResultCode::FAILURE;
+      r.message = "canceled before planning";
+      it->setCanceled(r, r.message);
+      queue_.erase(it);
+      return;
+    }
+  // A goal being planned runs to its end; it is never dropped.
+}
+
+void TransferPlannerNode::onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg)
+{
+  std::lock_guard<std::mutex> lock(world_mutex_);
+  auto& graph = world_->graph();
+  std::vector<std::pair<int, Eigen::Isometry3d>> moves;
+  for (const auto& n : msg->nodes)
+  {
+    const int i = graph.find(n.id);
+    Eigen::Isometry3d pose;
+    std::string why;
+    if (i < 0 || !fromMsg(n.base_pose, pose, why))
+    {
+      ROS_WARN_THROTTLE(10.0, "transfer_planner: graph node '%s' ignored: %s", n.id.c_str(),
+                        i < 0 ? "no such arm in the scene" : why.c_str());
+      continue;
+    }
+    moves.emplace_back(i, pose);
+  }
+  if (!graph.setBasePoses(moves).empty())
+    planner_.reset();
+  graph_version_ = msg->version;
+}
+
+void TransferPlannerNode::onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg)
+{
+  std::vector<Obstacle> obstacles;
+  std::string error;
+  if (!fromMsg(*msg, obstacles, error))
+  {
+    ROS_WARN("transfer_planner: ignoring an obstacle message: %s", error.c_str());
+    return;
+  }
+  std::lock_guard<std::mutex> lock(world_mutex_);
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != world_->scene().frame)
+  {
+    ROS_WARN("transfer_planner: ignoring obstacles in frame '%s' (expected '%s')", msg->header.frame_id.c_str(),
+             world_->scene().frame.c_str());
+    return;
+  }
+  world_->graph().setObstacles(std::move(obstacles));
+  planner_.reset();
+}
+
+void TransferPlannerNode::work()
+{
+  for (;;)
+  {
+    GoalHandle gh;
+    {
+      std::unique_lock<std::mutex> lock(queue_mutex_);
+      queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_)
+        return;
+      gh = queue_.front();
+      queue_.pop_front();
+    }
+    try
+    {
+      plan(gh);
+    }
+    catch (const std::exception& e)
+    {
+      ssg_msgs::PlanTransferResult r;
+      r.result.val = ssg_msgs::ResultCode::FAILURE;
+      r.message = std::string("unexpected failure: ") + e.what();
+      gh.setAborted(r, r.message);
+    }
+  }
+}
+
+void TransferPlannerNode::plan(GoalHandle gh)
+{
+  const auto goal = gh.getGoal();
+  ssg_msgs::PlanTransferFeedback fb;
+  fb.stage = "planning";
+  gh.publishFeedback(fb);
+  ssg_msgs::PlanTransferResult r;
+  auto reject = [&](int code, const std::string& message) {
+    r.result.val = code;
+    r.message = message;
+    gh.setAborted(r, message);
+  };
+  Eigen::Isometry3d target;
+  std::string why;
+  if (!fromMsg(goal->goal, target, why))
+    return reject(ssg_msgs::ResultCode::INVALID_INPUT, "goal: " + why);
+  ManipulationOptions o;
+  if (goal->planner == "rrtstar")
+    o.motion.planner = PlanOptions::RRT_STAR;
+  else if (!goal->planner.empty() && goal->planner != "rrtconnect")
+    return reject(ssg_msgs::ResultCode::INVALID_INPUT, "planner '" + goal->planner + "' is not rrtconnect or rrtstar");
+  if (!std::isfinite(goal->time_limit) || goal->time_limit < 0.0)
+    return reject(ssg_msgs::ResultCode::INVALID_INPUT, "time_limit must be finite and not negative");
+  o.motion.time_limit = goal->time_limit > 0.0 ? goal->time_limit : 5.0;
+  o.motion.seed = goal->seed ? goal->seed : 1;
+
+  std::lock_guard<std::mutex> lock(world_mutex_);
+  if (!planner_)
+    planner_ = std::make_unique<ManipulationPlanner>(*world_);
+  TaskPlan tp = planner_->plan(goal->object, target, o);
+  r.graph_version = graph_version_;
+  r.result.val = resultCode(tp.code);
+  r.message = tp.message;
+  if (tp.ok())
+  {
+    r.plan = toMsg(*world_, tp);
+    gh.setSucceeded(r, r.message);
+  }
+  else
+    gh.setAborted(r, r.message);
+}
+}  // namespace ssg

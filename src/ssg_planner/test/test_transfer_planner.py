@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""rostest of the PlanTransfer action: goals sent together are all planned (queued, none
+dropped); each ends with a status and a result code; bad goals get their own code and
+the server goes on serving."""
+import math
+import threading
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import Pose
+from ssg_msgs.msg import PlanTransferAction, PlanTransferGoal, ResultCode
+
+GOAL = (-0.691947, -0.3995, 0.0)  # the scene's task goal, by r5
+
+
+def goal(obj="puck", xyz=GOAL, planner="", seed=0):
+    g = PlanTransferGoal()
+    g.object = obj
+    g.goal = Pose()
+    g.goal.position.x, g.goal.position.y, g.goal.position.z = xyz
+    g.goal.orientation.w = 1.0
+    g.planner = planner
+    g.seed = seed
+    g.time_limit = 2.0
+    return g
+
+
+class TestTransferPlanner(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_transfer_planner")
+
+    def client(self):
+        c = actionlib.SimpleActionClient("plan_transfer", PlanTransferAction)
+        self.assertTrue(c.wait_for_server(rospy.Duration(60)), "no plan_transfer server")
+        return c
+
+    def run_goal(self, g, timeout=60.0):
+        c = self.client()
+        c.send_goal(g)
+        self.assertTrue(c.wait_for_result(rospy.Duration(timeout)), "no result")
+        return c.get_state(), c.get_result()
+
+    def test_goals_sent_together_are_all_planned(self):
+        clients = [self.client() for _ in range(3)]
+        for i, c in enumerate(clients):
+            c.send_goal(goal(seed=i + 1))
+        for c in clients:
+            self.assertTrue(c.wait_for_result(rospy.Duration(90)))
+            self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_goal_status_text())
+            res = c.get_result()
+            self.assertEqual(res.result.val, ResultCode.SUCCESS, res.message)
+            self.assertEqual(list(res.plan.arm_sequence), ["r1/arm", "r6/arm", "r5/arm"])
+            self.assertEqual(len(res.plan.meet_points), 2)
+            self.assertGreater(len(res.plan.legs), 3)
+            self.assertGreaterEqual(res.graph_version, 1)
+            for leg in res.plan.legs:
+                self.assertEqual(len(leg.trajectory.joint_names), 1)
+                self.assertGreaterEqual(len(leg.trajectory.points), 1)
+            # Legs follow each other in time.
+            starts = [leg.start_time for leg in res.plan.legs]
+            self.assertEqual(starts, sorted(starts))
+
+    def test_bad_goals_have_their_own_codes(self):
+        state, res = self.run_goal(goal(obj="mug"))
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertEqual(res.result.val, ResultCode.UNKNOWN_OBJECT)
+        state, res = self.run_goal(goal(xyz=(math.nan, 0.0, 0.0)))
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertEqual(res.result.val, ResultCode.INVALID_INPUT)
+        self.assertIn("goal", res.message)
+        state, res = self.run_goal(goal(planner="astar"))
+        self.assertEqual(res.result.val, ResultCode.INVALID_INPUT)
+        state, res = self.run_goal(goal(xyz=(5.0, 5.0, 0.0)))
+        self.assertEqual(res.result.val, ResultCode.NO_GOAL_ARM)
+        # Still serving.
+        state, res = self.run_goal(goal(planner="rrtstar", seed=4))
+        self.assertEqual(state, GoalStatus.SUCCEEDED, res.message)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("ssg_planner", "test_transfer_planner", TestTransferPlanner)
