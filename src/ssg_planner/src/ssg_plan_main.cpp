@@ -110,10 +110,16 @@ int main(int argc, char** argv)
       plans.push_back(std::move(tp));
       goals.push_back(t.goal);
     }
+    const ssg::Schedule schedule = ssg::scheduleTasks(planner, plans);
+    if (plans.size() > 1)
+      for (std::size_t i = 0; i < plans.size(); ++i)
+        if (plans[i].ok())
+          std::printf("schedule: %s starts at %.2f s%s\n", plans[i].task.c_str(), schedule.offsets[i],
+                      schedule.concurrent[i] ? " (concurrently: disjoint arms, no space-time contact)" : "");
     if (!json.empty())
     {
       std::ofstream out(json);
-      out << ssg::planJson(world, planner, plans, goals);
+      out << ssg::planJson(world, planner, plans, goals, schedule);
       if (!out)
       {
         std::cerr << "ssg_plan: cannot write " << json << "\n";

@@ -242,3 +242,35 @@ TEST(Manipulation, BadInputHasItsOwnCode)
   const auto tp = p2.plan("o1", at(0.6, -0.15, 0), o);
   EXPECT_EQ(tp.code, ssg::TaskCode::DISCONNECTED) << tp.message;
 }
+
+TEST(Manipulation, DisjointPairsRunConcurrentlySharedArmsWait)
+{
+  const ssg::World world = load("planar_parallel");
+  ssg::ManipulationPlanner planner(world);
+  std::vector<ssg::TaskPlan> plans;
+  for (const auto& t : world.scene().tasks)
+  {
+    plans.push_back(planner.plan(t.object, t.goal, ssg::ManipulationOptions{}));
+    ASSERT_TRUE(plans.back().ok()) << plans.back().message;
+    expectSoundPlan(world, plans.back(), t.goal);
+  }
+  EXPECT_EQ(ids(world, plans[0].sequence), (std::vector<std::string>{"r1/arm", "r2/arm"}));
+  EXPECT_EQ(ids(world, plans[1].sequence), (std::vector<std::string>{"r3/arm", "r4/arm"}));
+  const auto sc = ssg::scheduleTasks(planner, plans);
+  EXPECT_DOUBLE_EQ(sc.offsets[1], 0.0);
+  EXPECT_TRUE(sc.concurrent[1]);
+
+  // The grocery's two tasks need the same arms: the second waits for the first.
+  const ssg::World grocery = load("grocery_four_arms");
+  ssg::ManipulationPlanner gp(grocery);
+  std::vector<ssg::TaskPlan> gplans;
+  for (const auto& t : grocery.scene().tasks)
+    gplans.push_back(gp.plan(t.object, t.goal, ssg::ManipulationOptions{}));
+  ASSERT_TRUE(gplans[0].ok() && gplans[1].ok());
+  const auto gs = ssg::scheduleTasks(gp, gplans);
+  EXPECT_FALSE(gs.concurrent[1]);
+  double end = 0.0;
+  for (const auto& leg : gplans[0].legs)
+    end = std::max(end, leg.start_time + leg.trajectory.duration());
+  EXPECT_NEAR(gs.offsets[1], end, 1e-9);
+}

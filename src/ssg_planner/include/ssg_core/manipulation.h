@@ -97,11 +97,14 @@ public:
   TaskPlan plan(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options);
 
   CollisionWorld& collisionWorld() { return *collision_; }
+  /// Puts the collision world back as built (after using it directly).
+  void restore() { reset(); }
   /// The collision-world index of World arm @p i.
   int collisionArm(std::size_t i) const { return collision_arm_.at(i); }
   /// Approach axis of World arm @p i in its tool frame.
   const Eigen::Vector3d& approachAxis(std::size_t i) const { return approach_.at(i); }
   const std::vector<double>& home(std::size_t i) const { return home_.at(i); }
+  const World& world() const { return world_; }
 
 private:
   void build();
@@ -118,7 +121,20 @@ private:
   CollisionWorld::AllowedSnapshot allowed_;
 };
 
+/// When several tasks run: the start of each task's plan [s] on one clock.
+struct Schedule
+{
+  std::vector<double> offsets;   ///< per plan, from the start of the first [s]
+  std::vector<bool> concurrent;  ///< per plan: runs at the same time as an earlier one
+};
+
+/// Schedules task plans (thesis Fig. 3.5, Scheme 2): a plan whose arm sequence shares no
+/// arm with the plans already placed runs from time 0 when a space-time check finds no
+/// contact, every @p dt, between its arms (and object) and theirs; otherwise it starts
+/// when they have all ended. Failed plans are skipped (offset 0, not concurrent).
+Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>& plans, double dt = 0.05);
+
 /// The plan as the JSON of `ssg_plan --json` (schema in the README).
 std::string planJson(const World& world, const ManipulationPlanner& planner, const std::vector<TaskPlan>& plans,
-                     const std::vector<Eigen::Isometry3d>& goals);
+                     const std::vector<Eigen::Isometry3d>& goals, const Schedule& schedule);
 }  // namespace ssg

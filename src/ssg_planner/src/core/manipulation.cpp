@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <iomanip>
 #include <sstream>
 
@@ -508,6 +509,155 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
 
 namespace
 {
+double planEnd(const TaskPlan& tp)
+{
+  double end = 0.0;
+  for (const auto& leg : tp.legs)
+    end = std::max(end, leg.start_time + leg.trajectory.duration());
+  return end;
+}
+
+/// Arm @p arm's configuration at time @p t of plan @p tp (its home before its first leg).
+bool configurationAt(const TaskPlan& tp, int arm, double t, std::vector<double>& q)
+{
+  bool any = false;
+  for (const auto& leg : tp.legs)
+  {
+    if (leg.arm != arm || leg.start_time > t)
+      continue;
+    any = true;
+    const auto& tr = leg.trajectory;
+    const double local = t - leg.start_time;
+    if (local >= tr.duration())
+    {
+      q = tr.q.back();
+      continue;
+    }
+    std::size_t k = 1;
+    while (k < tr.t.size() && tr.t[k] < local)
+      ++k;
+    const double f = (local - tr.t[k - 1]) / std::max(1e-12, tr.t[k] - tr.t[k - 1]);
+    q.resize(tr.q[k].size());
+    for (std::size_t j = 0; j < q.size(); ++j)
+      q[j] = tr.q[k - 1][j] + f * (tr.q[k][j] - tr.q[k - 1][j]);
+  }
+  return any;
+}
+
+/// The arm holding plan @p tp's object at time @p t and its grasp, or -1.
+int holderAt(const TaskPlan& tp, double t, Eigen::Isometry3d& grasp)
+{
+  int holder = -1;
+  for (const auto& ev : tp.events)
+    if (ev.time <= t)
+      holder = ev.kind == GraspEvent::GRASP ? ev.arm : (ev.arm == holder ? -1 : holder);
+  for (const auto& leg : tp.legs)
+    if (leg.arm == holder && leg.kind == Leg::TRANSFER && leg.start_time <= t + 1e-9)
+      grasp = leg.grasp;
+  return holder;
+}
+}  // namespace
+
+Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>& plans, double dt)
+{
+  Schedule sc;
+  sc.offsets.assign(plans.size(), 0.0);
+  sc.concurrent.assign(plans.size(), false);
+  CollisionWorld& cw = planner.collisionWorld();
+  const World& world = planner.world();
+  std::vector<std::size_t> placed;
+  auto arms_of = [&](const TaskPlan& tp) { return std::set<int>(tp.sequence.begin(), tp.sequence.end()); };
+  // Every arm of the given plans where it is at time t (the others at home), with the
+  // objects held then; true when an arm of plan i touches anything.
+  auto clash = [&](std::size_t i, const std::vector<std::size_t>& others) {
+    std::vector<std::size_t> all(others);
+    all.push_back(i);
+    double end = 0.0;
+    for (std::size_t p : all)
+      end = std::max(end, sc.offsets[p] + planEnd(plans[p]));
+    bool hit = false;
+    for (double t = 0.0; t <= end + 1e-9 && !hit; t += dt)
+    {
+      std::vector<int> holding;
+      for (std::size_t a = 0; a < world.arms().size(); ++a)
+        cw.setConfiguration(planner.collisionArm(a), planner.home(a));
+      for (std::size_t p : all)
+      {
+        const double local = t - sc.offsets[p];
+        for (int a : plans[p].sequence)
+        {
+          std::vector<double> q;
+          if (local >= 0.0 && configurationAt(plans[p], a, local, q))
+            cw.setConfiguration(planner.collisionArm(a), q);
+        }
+        Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
+        const int h = local >= 0.0 ? holderAt(plans[p], local, grasp) : -1;
+        if (h >= 0)
+        {
+          const BodySpec* body = world.scene().object(plans[p].object);
+          cw.attach(planner.collisionArm(h), plans[p].object, body->shape, grasp);
+          holding.push_back(planner.collisionArm(h));
+        }
+        else if (local >= 0.0)
+          cw.removeObject(plans[p].object);  // on its way or placed: not where the scene had it
+      }
+      // A contact between plan i and another plan (their robots' links or objects) is a
+      // clash; contacts within plan i were allowed by its planning (grasps, handoffs).
+      auto ownerOfOthers = [&](const std::string& owner) {
+        for (std::size_t p : others)
+        {
+          if (owner == "object/" + plans[p].object)
+            return true;
+          for (int a : plans[p].sequence)
+            if (owner.rfind(world.scene().robots[world.arms()[a].robot].name + "/", 0) == 0)
+              return true;
+        }
+        return false;
+      };
+      for (int a : plans[i].sequence)
+      {
+        const int ca = planner.collisionArm(a);
+        for (const auto& [x, y] : cw.contacts(ca, cw.configuration(ca)))
+          hit |= ownerOfOthers(x) || ownerOfOthers(y);
+      }
+      for (int ca : holding)
+        cw.detach(ca, false);
+    }
+    return hit;
+  };
+  for (std::size_t i = 0; i < plans.size(); ++i)
+  {
+    if (!plans[i].ok())
+      continue;
+    // Disjoint robots (two arms of one robot share its body and torso: not run together).
+    auto robots_of = [&](const TaskPlan& tp) {
+      std::set<std::size_t> r;
+      for (int a : arms_of(tp))
+        r.insert(world.arms()[a].robot);
+      return r;
+    };
+    bool disjoint = true;
+    for (std::size_t p : placed)
+      for (std::size_t r : robots_of(plans[i]))
+        disjoint &= !robots_of(plans[p]).count(r);
+    sc.offsets[i] = 0.0;
+    if (placed.empty() || (disjoint && !clash(i, placed)))
+      sc.concurrent[i] = !placed.empty();
+    else
+    {
+      double end = 0.0;
+      for (std::size_t p : placed)
+        end = std::max(end, sc.offsets[p] + planEnd(plans[p]));
+      sc.offsets[i] = end;
+    }
+    placed.push_back(i);
+  }
+  planner.restore();
+  return sc;
+}
+
+namespace
+{
 std::string num(double v)
 {
   std::ostringstream s;
@@ -543,7 +693,7 @@ std::string pose(const Eigen::Isometry3d& p)
 }  // namespace
 
 std::string planJson(const World& world, const ManipulationPlanner& planner, const std::vector<TaskPlan>& plans,
-                     const std::vector<Eigen::Isometry3d>& goals)
+                     const std::vector<Eigen::Isometry3d>& goals, const Schedule& schedule)
 {
   const Scene& s = world.scene();
   std::ostringstream j;
@@ -586,7 +736,8 @@ std::string planJson(const World& world, const ManipulationPlanner& planner, con
     const TaskPlan& tp = plans[i];
     j << (i ? "," : "") << "\n    {\"name\": " << str(tp.task) << ", \"object\": " << str(tp.object)
       << ", \"goal\": " << pose(goals[i]) << ", \"result\": " << str(taskCodeName(tp.code))
-      << ", \"message\": " << str(tp.message) << ", \"arm_sequence\": [";
+      << ", \"message\": " << str(tp.message) << ", \"start_time\": " << num(schedule.offsets.at(i))
+      << ", \"concurrent\": " << (schedule.concurrent.at(i) ? "true" : "false") << ", \"arm_sequence\": [";
     for (std::size_t k = 0; k < tp.sequence.size(); ++k)
       j << (k ? ", " : "") << str(world.arms()[tp.sequence[k]].id);
     j << "], \"meet_points\": [";
