@@ -105,8 +105,9 @@ int main(int argc, char** argv)
                     leg.trajectory.q.size(), leg.trajectory.duration());
         end = std::max(end, leg.start_time + leg.trajectory.duration());
       }
-      std::printf("  times [ms]: sequence %.3f, meet points %.3f, motion %.3f, total %.3f; execution %.2f s\n",
-                  tp.t_sequence, tp.t_meet_points, tp.t_motion, tp.t_total, end);
+      std::printf("  times [ms]: sequence %.3f, meet points %.3f, motion %.3f (of which IK %.3f), total %.3f; "
+                  "execution %.2f s\n",
+                  tp.t_sequence, tp.t_meet_points, tp.t_motion, tp.t_ik, tp.t_total, end);
       plans.push_back(std::move(tp));
       goals.push_back(t.goal);
     }

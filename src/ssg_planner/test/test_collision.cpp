@@ -151,3 +151,38 @@ TEST(Collision, MovoHomeIsFreeAndArmsCanHitEachOther)
   EXPECT_NEAR((world.toolPose(l, std::vector<double>(7, 0.0)).translation() - world.armBase(l).translation()).norm(),
               1.166, 1e-3);
 }
+
+TEST_F(PlanarPair, CapsuleBoxTestsMatchADenseSearch)
+{
+  world.setConfiguration(b, {M_PI / 2});
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> pos(-0.15, 0.45), size(0.02, 0.2), ang(-M_PI, M_PI);
+  int agree = 0, cases = 0;
+  for (int n = 0; n < 400; ++n)
+  {
+    ssg::Obstacle o;
+    o.id = "box";
+    o.shape.type = ssg::Shape::BOX;
+    o.shape.dimensions = {size(rng), size(rng), size(rng)};
+    o.pose = at(pos(rng), pos(rng) - 0.15, pos(rng) * 0.3);
+    o.pose.linear() = (Eigen::AngleAxisd(ang(rng), Eigen::Vector3d::UnitZ()) *
+                       Eigen::AngleAxisd(ang(rng), Eigen::Vector3d::UnitX()))
+                          .toRotationMatrix();
+    // The link: a capsule of radius 0.02 from (0, 0, 0) to (0.3, 0, 0) at q = 0.
+    double best = 1e9;
+    for (int k = 0; k <= 3000; ++k)
+    {
+      const Eigen::Vector3d p = o.pose.inverse() * Eigen::Vector3d(0.3 * k / 3000.0, 0, 0);
+      const Eigen::Vector3d half(o.shape.dimensions[0] / 2, o.shape.dimensions[1] / 2, o.shape.dimensions[2] / 2);
+      best = std::min(best, (p.cwiseAbs() - half).cwiseMax(0.0).norm());
+    }
+    if (std::abs(best - 0.02) < 1e-3)
+      continue;  // too close to call by sampling
+    world.addObstacle(o);
+    ++cases;
+    agree += world.inCollision(a, {0.0}) == (best < 0.02);
+    world.removeObstacle("box");
+  }
+  EXPECT_GT(cases, 300);
+  EXPECT_EQ(agree, cases);
+}

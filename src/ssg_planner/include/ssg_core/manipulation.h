@@ -66,7 +66,8 @@ struct TaskPlan
   std::vector<Eigen::Vector3d> meet_points;    ///< held object's centre at each handoff [m]
   std::vector<Leg> legs;
   std::vector<GraspEvent> events;
-  double t_graph = 0, t_sequence = 0, t_meet_points = 0, t_motion = 0, t_total = 0;  ///< [ms]
+  /// [ms]; t_motion includes t_ik (the grasp, lift and place configurations)
+  double t_graph = 0, t_sequence = 0, t_meet_points = 0, t_motion = 0, t_ik = 0, t_total = 0;
   bool ok() const { return code == TaskCode::SUCCESS; }
 };
 

@@ -134,6 +134,7 @@ struct CollisionWorld::Impl
     Geometry geom;
     double capsule_radius = -1.0;  // a capsule or a sphere (half-length 0): tested exactly here
     double half_length = 0.0;
+    Eigen::Vector3d box_half = Eigen::Vector3d::Constant(-1.0);  // a box: half sizes
     std::unique_ptr<fcl::CollisionObjectd> obj;
     Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
     int anchor = -1;  // arm chain segment that carries it; -1: the arm root
@@ -247,6 +248,8 @@ struct CollisionWorld::Impl
     }
     else if (const auto* s = dynamic_cast<const fcl::Sphered*>(geom.get()))
       e->capsule_radius = s->radius;
+    else if (const auto* b = dynamic_cast<const fcl::Boxd*>(geom.get()))
+      e->box_half = 0.5 * b->side;
     e->owner = owner;
     e->geom = std::move(geom);
     e->offset = offset;
@@ -327,6 +330,48 @@ struct CollisionWorld::Impl
     return (r + s * d1 - t * d2).norm();
   }
 
+  /// Distance from a capsule's (or sphere's) axis segment to a box. The distance from a
+  /// point moving along a line to a convex set is convex in the line parameter, so a
+  /// golden-section search finds its least value.
+  static double segmentBoxDistance(const Element& cap, const Element& box)
+  {
+    const auto& tc = cap.obj->getTransform();
+    const auto& tb = box.obj->getTransform();
+    const Eigen::Matrix3d rt = tb.linear().transpose();
+    const Eigen::Vector3d c = rt * (tc.translation() - tb.translation());
+    const Eigen::Vector3d d = rt * (tc.linear().col(2) * cap.half_length);
+    const Eigen::Vector3d& h = box.box_half;
+    auto dist = [&](double s) {
+      const Eigen::Vector3d p = c + s * d;
+      return (p.cwiseAbs() - h).cwiseMax(0.0).norm();
+    };
+    if (cap.half_length <= 0.0)
+      return dist(0.0);
+    double lo = -1.0, hi = 1.0;
+    constexpr double G = 0.6180339887498949;
+    double a = hi - G * (hi - lo), b = lo + G * (hi - lo), fa = dist(a), fb = dist(b);
+    for (int k = 0; k < 40 && hi - lo > 1e-9; ++k)
+    {
+      if (fa < fb)
+      {
+        hi = b;
+        b = a;
+        fb = fa;
+        a = hi - G * (hi - lo);
+        fa = dist(a);
+      }
+      else
+      {
+        lo = a;
+        a = b;
+        fa = fb;
+        b = lo + G * (hi - lo);
+        fb = dist(b);
+      }
+    }
+    return std::min({fa, fb, dist(-1.0), dist(1.0)});
+  }
+
   bool collide(const Element& x, const Element& y, std::vector<std::pair<std::string, std::string>>* out) const
   {
     if (!x.obj->getAABB().overlap(y.obj->getAABB()) || isAllowed(x.owner, y.owner))
@@ -335,6 +380,16 @@ struct CollisionWorld::Impl
     if (x.capsule_radius >= 0.0 && y.capsule_radius >= 0.0)
     {
       if (segmentDistance(x, y) >= x.capsule_radius + y.capsule_radius)
+        return false;
+    }
+    else if (x.capsule_radius >= 0.0 && y.box_half.x() >= 0.0)
+    {
+      if (segmentBoxDistance(x, y) >= x.capsule_radius)
+        return false;
+    }
+    else if (y.capsule_radius >= 0.0 && x.box_half.x() >= 0.0)
+    {
+      if (segmentBoxDistance(y, x) >= y.capsule_radius)
         return false;
     }
     else

@@ -134,10 +134,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   TaskPlan tp;
   tp.object = object;
   tp.t_graph = world_.graphBuildMs();  // the D-SSG the plan uses, built at load and kept up to date
-  double t_meet = 0.0, t_motion = 0.0;
+  double t_meet = 0.0, t_motion = 0.0, t_ik = 0.0;
   auto finish = [&](TaskCode code, std::string message) {
     tp.t_meet_points = t_meet;
     tp.t_motion = t_motion;
+    tp.t_ik = t_ik;
     tp.code = code;
     tp.message = std::move(message);
     tp.t_total = ms(t0, Clock::now());
@@ -278,6 +279,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       found = p.ik(op * tool_in_object, cw.configuration(collision_arm_[a]), ik, q);
     }
     t_motion += ms(tm, Clock::now());
+    t_ik += ms(tm, Clock::now());
     return found;
   };
 
@@ -304,7 +306,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     IkOptions ik = ikOptions(a);
     ik.free_roll = false;
     ik.collision_free = false;  // checked by the motion planner
-    return ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_up);
+    const auto tm = Clock::now();
+    const bool ok = ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_up);
+    t_motion += ms(tm, Clock::now());
+    t_ik += ms(tm, Clock::now());
+    return ok;
   };
 
   // Stage 2: the primitive tasks (Algorithm 2, lines 6-7).
@@ -450,6 +456,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   }
   else
   {
+    const auto t_place = Clock::now();
     const std::vector<double> here = cw.configuration(cl);
     bool found = false;
     std::vector<std::string> sup;
@@ -483,6 +490,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
         }
       }
     }
+    t_motion += ms(t_place, Clock::now());
+    t_ik += ms(t_place, Clock::now());
     if (!found)
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
                                                   " at the goal");

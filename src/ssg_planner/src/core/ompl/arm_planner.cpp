@@ -187,11 +187,7 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
       return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
     if (o.simplify)
-    {
-      SeededSimplifier simplifier(si, seed);
-      simplifier.reduceVertices(*path);
-      simplifier.shortcutPath(*path);
-    }
+      SeededSimplifier(si, seed).shortcutPath(*path);
     for (std::size_t k = 0; k < path->getStateCount(); ++k)
     {
       const double* v = path->getState(static_cast<unsigned>(k))->as<ob::RealVectorStateSpace::StateType>()->values;
@@ -465,11 +461,7 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
       return done(PlanCode::TIMED_OUT, "no composite path within " + std::to_string(o.time_limit) + " s");
     auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
     if (o.simplify)
-    {
-      SeededSimplifier simplifier(si, seed);
-      simplifier.reduceVertices(*path);
-      simplifier.shortcutPath(*path);
-    }
+      SeededSimplifier(si, seed).shortcutPath(*path);
     for (std::size_t i = 0; i < path->getStateCount(); ++i)
     {
       const double* v = path->getState(static_cast<unsigned>(i))->as<ob::RealVectorStateSpace::StateType>()->values;
