@@ -91,6 +91,11 @@ public:
   };
   AllowedSnapshot allowedSnapshot() const;
   void restoreAllowed(const AllowedSnapshot& snapshot);
+  /// Allows the grippers of arms @p a and @p b to touch (at a handoff). @return the pairs
+  /// that were not allowed before, for revokeAllowed().
+  std::vector<std::pair<std::string, std::string>> allowGrippers(int a, int b);
+  /// Forbids again pairs that allowGrippers() (or allow()) granted.
+  void revokeAllowed(const std::vector<std::pair<std::string, std::string>>& pairs);
   /// The links of an arm beyond its last joint (its gripper), as owner names.
   std::vector<std::string> gripperOwners(int arm) const;
 

@@ -23,6 +23,9 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A KDL frame as an Eigen isometry.
+Eigen::Isometry3d toEigen(const KDL::Frame& frame);
+
 /// Expands a xacro file with arguments ("name:=value") by running the xacro program
 /// (SSG_XACRO, else `xacro` on PATH). @throws ModelError with xacro's own message.
 std::string expandXacro(const std::string& file, const std::map<std::string, std::string>& args);

@@ -26,18 +26,6 @@ Eigen::Isometry3d toEigen(const urdf::Pose& p)
   return t;
 }
 
-Eigen::Isometry3d toEigen(const KDL::Frame& f)
-{
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  for (int r = 0; r < 3; ++r)
-  {
-    t.translation()[r] = f.p[r];
-    for (int c = 0; c < 3; ++c)
-      t.linear()(r, c) = f.M(r, c);
-  }
-  return t;
-}
-
 Geometry makeGeometry(const Shape& s)
 {
   const auto& d = s.dimensions;
@@ -857,6 +845,25 @@ void CollisionWorld::restoreAllowed(const AllowedSnapshot& snapshot)
     const auto k = snapshot.pairs.front();
     w.allowPair(static_cast<int>(k >> 32), static_cast<int>(k & 0xffffffffu), true);
   }
+}
+
+std::vector<std::pair<std::string, std::string>> CollisionWorld::allowGrippers(int a, int b)
+{
+  std::vector<std::pair<std::string, std::string>> granted;
+  for (const auto& ga : gripperOwners(a))
+    for (const auto& gb : gripperOwners(b))
+      if (!allowed(ga, gb))
+      {
+        allow(ga, gb);
+        granted.emplace_back(ga, gb);
+      }
+  return granted;
+}
+
+void CollisionWorld::revokeAllowed(const std::vector<std::pair<std::string, std::string>>& pairs)
+{
+  for (const auto& [x, y] : pairs)
+    allow(x, y, false);
 }
 
 std::vector<std::string> CollisionWorld::gripperOwners(int a) const

@@ -378,14 +378,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     // The giver brings the object and the receiver comes to take it, grippers facing;
     // when the receiver stands in the giver's way, it goes first (prioritised planning).
     // When the arms cannot get to a handoff, the next one is tried.
-    std::vector<std::pair<std::string, std::string>> hands;
-    for (const auto& ga : cw.gripperOwners(ca))
-      for (const auto& gb : cw.gripperOwners(cb))
-        if (!cw.allowed(ga, gb))
-        {
-          cw.allow(ga, gb);
-          hands.emplace_back(ga, gb);
-        }
+    const auto hands = cw.allowGrippers(ca, cb);
     const HandoffSolution* chosen = nullptr;
     std::string failure;
     const std::vector<double> qa_before = cw.configuration(ca), qb_before = cw.configuration(cb);
@@ -437,8 +430,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       return finish(fromPlan(r.code), world_.arms()[a].id + " retreat: " + r.message);
     addLeg(a, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
     allowGripper(a, false);
-    for (const auto& [x, y] : hands)
-      cw.allow(x, y, false);
+    cw.revokeAllowed(hands);
   }
 
   const std::size_t last = static_cast<std::size_t>(tp.sequence.back());

@@ -150,25 +150,13 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
                      const HandoffOptions& o)
 {
   Handoff h;
-  // The two grippers may touch each other at a handoff.
-  std::vector<std::pair<std::string, std::string>> granted;
-  for (const auto& ga : world.gripperOwners(giver))
-    for (const auto& gb : world.gripperOwners(receiver))
-      if (!world.allowed(ga, gb))
-      {
-        world.allow(ga, gb);
-        granted.emplace_back(ga, gb);
-      }
+  // The two grippers may touch each other at a handoff (while solving it).
   struct Revoke
   {
     CollisionWorld& w;
-    const std::vector<std::pair<std::string, std::string>>& pairs;
-    ~Revoke()
-    {
-      for (const auto& [a, b] : pairs)
-        w.allow(a, b, false);
-    }
-  } revoke{world, granted};
+    std::vector<std::pair<std::string, std::string>> pairs;
+    ~Revoke() { w.revokeAllowed(pairs); }
+  } revoke{world, world.allowGrippers(giver, receiver)};
   const ArmPlanner pa(world, giver), pb(world, receiver);
   const std::vector<double> qa0 = world.configuration(giver), qb0 = world.configuration(receiver);
   const Eigen::Vector3d axis_line =

@@ -11,8 +11,6 @@
 
 namespace ssg
 {
-namespace
-{
 Eigen::Isometry3d toEigen(const KDL::Frame& f)
 {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -25,6 +23,8 @@ Eigen::Isometry3d toEigen(const KDL::Frame& f)
   return t;
 }
 
+namespace
+{
 std::string shellQuote(const std::string& s)
 {
   std::string out = "'";

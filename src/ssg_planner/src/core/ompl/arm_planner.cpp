@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <random>
 
 namespace ob = ompl::base;
@@ -71,6 +72,75 @@ std::string vec(const std::vector<double>& q)
     s += buf;
   }
   return s + "]";
+}
+
+/// Plans from @p start to @p goal in the joint space bounded by @p limits: a straight line
+/// when it is free, else RRTConnect (or RRT*) within the time left, then shortcutting.
+/// @return false when no path was found in time.
+bool solveJointSpace(const std::vector<JointLimits>& limits, const std::function<bool(const std::vector<double>&)>& valid,
+                     const std::vector<double>& start, const std::vector<double>& goal, const PlanOptions& o,
+                     Clock::time_point t0, std::vector<std::vector<double>>& path_out)
+{
+  const std::size_t n = limits.size();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
+  double extent2 = 0.0;
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    const auto& l = limits[j];
+    const double lo = l.continuous ? -M_PI : l.lower, hi = l.continuous ? M_PI : l.upper;
+    bounds.setLow(static_cast<unsigned>(j), std::min(lo, std::min(start[j], goal[j])));
+    bounds.setHigh(static_cast<unsigned>(j), std::max(hi, std::max(start[j], goal[j])));
+    extent2 += (hi - lo) * (hi - lo);
+  }
+  space->setBounds(bounds);
+  const std::uint64_t seed = o.seed;
+  space->setStateSamplerAllocator(
+      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  std::vector<double> q(n);
+  si->setStateValidityChecker([&valid, &q, n](const ob::State* s) {
+    const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    q.assign(v, v + n);
+    return valid(q);
+  });
+  si->setStateValidityCheckingResolution(o.resolution / std::sqrt(extent2));
+  si->setup();
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> s(space), g(space);
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    s[j] = start[j];
+    g[j] = goal[j];
+  }
+  pdef->setStartAndGoalStates(s, g);
+  path_out.clear();
+  // A straight line is the best path when it is free.
+  if (si->checkMotion(s.get(), g.get()))
+  {
+    path_out = {start, goal};
+    return true;
+  }
+  ob::PlannerPtr planner;
+  if (o.planner == PlanOptions::RRT_STAR)
+    planner = std::make_shared<Seeded<og::RRTstar>>(si, seed);
+  else
+    planner = std::make_shared<Seeded<og::RRTConnect>>(si, seed);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const double left = o.time_limit - std::chrono::duration<double>(Clock::now() - t0).count();
+  if (planner->solve(ob::timedPlannerTerminationCondition(std::max(0.0, left))) != ob::PlannerStatus::EXACT_SOLUTION)
+    return false;
+  auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
+  if (o.simplify)
+    SeededSimplifier(si, seed).shortcutPath(*path);
+  for (std::size_t k = 0; k < path->getStateCount(); ++k)
+  {
+    const double* v = path->getState(static_cast<unsigned>(k))->as<ob::RealVectorStateSpace::StateType>()->values;
+    path_out.emplace_back(v, v + n);
+  }
+  return true;
 }
 
 struct QuietOmpl
@@ -135,65 +205,9 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
                 "the goal is in collision" + (c.empty() ? std::string() : ": " + c[0].first + " with " + c[0].second));
   }
 
-  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
-  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
-  double extent2 = 0.0;
-  for (std::size_t j = 0; j < n; ++j)
-  {
-    const auto& l = model.limits()[j];
-    const double lo = l.continuous ? -M_PI : l.lower, hi = l.continuous ? M_PI : l.upper;
-    bounds.setLow(static_cast<unsigned>(j), std::min(lo, std::min(start[j], goal[j])));
-    bounds.setHigh(static_cast<unsigned>(j), std::max(hi, std::max(start[j], goal[j])));
-    extent2 += (hi - lo) * (hi - lo);
-  }
-  space->setBounds(bounds);
-  const std::uint64_t seed = o.seed;
-  space->setStateSamplerAllocator(
-      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  std::vector<double> q(n);
-  si->setStateValidityChecker([this, &q, n](const ob::State* s) {
-    const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
-    q.assign(v, v + n);
-    return !world_.inCollision(arm_, q);
-  });
-  si->setStateValidityCheckingResolution(o.resolution / std::sqrt(extent2));
-  si->setup();
-
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> s(space), g(space);
-  for (std::size_t j = 0; j < n; ++j)
-  {
-    s[j] = start[j];
-    g[j] = goal[j];
-  }
-  pdef->setStartAndGoalStates(s, g);
-
-  // A straight line is the best path when it is free.
-  if (si->checkMotion(s.get(), g.get()))
-    r.path = {start, goal};
-  else
-  {
-    ob::PlannerPtr planner;
-    if (o.planner == PlanOptions::RRT_STAR)
-      planner = std::make_shared<Seeded<og::RRTstar>>(si, seed);
-    else
-      planner = std::make_shared<Seeded<og::RRTConnect>>(si, seed);
-    planner->setProblemDefinition(pdef);
-    planner->setup();
-    const double left = o.time_limit - std::chrono::duration<double>(Clock::now() - t0).count();
-    const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(std::max(0.0, left)));
-    if (status != ob::PlannerStatus::EXACT_SOLUTION)
-      return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
-    auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-    if (o.simplify)
-      SeededSimplifier(si, seed).shortcutPath(*path);
-    for (std::size_t k = 0; k < path->getStateCount(); ++k)
-    {
-      const double* v = path->getState(static_cast<unsigned>(k))->as<ob::RealVectorStateSpace::StateType>()->values;
-      r.path.emplace_back(v, v + n);
-    }
-  }
+  const auto free = [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); };
+  if (!solveJointSpace(model.limits(), free, start, goal, o, t0, r.path))
+    return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
   r.trajectory = timeParameterize(r.path, o.acceleration, o.sample_period);
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " waypoints");
 }
@@ -411,63 +425,12 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
   if (!valid(goal))
     return done(PlanCode::GOAL_IN_COLLISION, "the composite goal is in collision");
 
-  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
-  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
-  double extent2 = 0.0;
-  std::size_t k = 0;
+  std::vector<JointLimits> limits;
   for (int a : arms_)
-    for (const auto& l : world_.armModel(a).limits())
-    {
-      const double lo = l.continuous ? -M_PI : l.lower, hi = l.continuous ? M_PI : l.upper;
-      bounds.setLow(static_cast<unsigned>(k), std::min(lo, std::min(start[k], goal[k])));
-      bounds.setHigh(static_cast<unsigned>(k), std::max(hi, std::max(start[k], goal[k])));
-      extent2 += (hi - lo) * (hi - lo);
-      ++k;
-    }
-  space->setBounds(bounds);
-  const std::uint64_t seed = o.seed;
-  space->setStateSamplerAllocator(
-      [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  std::vector<double> x(n);
-  si->setStateValidityChecker([this, &x, n](const ob::State* s) {
-    const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
-    x.assign(v, v + n);
-    return valid(x);
-  });
-  si->setStateValidityCheckingResolution(o.resolution / std::sqrt(extent2));
-  si->setup();
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  ob::ScopedState<> s(space), g(space);
-  for (std::size_t j = 0; j < n; ++j)
-  {
-    s[j] = start[j];
-    g[j] = goal[j];
-  }
-  pdef->setStartAndGoalStates(s, g);
-  if (si->checkMotion(s.get(), g.get()))
-    r.path = {start, goal};
-  else
-  {
-    ob::PlannerPtr planner;
-    if (o.planner == PlanOptions::RRT_STAR)
-      planner = std::make_shared<Seeded<og::RRTstar>>(si, seed);
-    else
-      planner = std::make_shared<Seeded<og::RRTConnect>>(si, seed);
-    planner->setProblemDefinition(pdef);
-    planner->setup();
-    const double left = o.time_limit - std::chrono::duration<double>(Clock::now() - t0).count();
-    if (planner->solve(ob::timedPlannerTerminationCondition(std::max(0.0, left))) != ob::PlannerStatus::EXACT_SOLUTION)
-      return done(PlanCode::TIMED_OUT, "no composite path within " + std::to_string(o.time_limit) + " s");
-    auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-    if (o.simplify)
-      SeededSimplifier(si, seed).shortcutPath(*path);
-    for (std::size_t i = 0; i < path->getStateCount(); ++i)
-    {
-      const double* v = path->getState(static_cast<unsigned>(i))->as<ob::RealVectorStateSpace::StateType>()->values;
-      r.path.emplace_back(v, v + n);
-    }
-  }
+    limits.insert(limits.end(), world_.armModel(a).limits().begin(), world_.armModel(a).limits().end());
+  const auto free = [this](const std::vector<double>& x) { return valid(x); };
+  if (!solveJointSpace(limits, free, start, goal, o, t0, r.path))
+    return done(PlanCode::TIMED_OUT, "no composite path within " + std::to_string(o.time_limit) + " s");
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " composite waypoints");
 }
 }  // namespace ssg
