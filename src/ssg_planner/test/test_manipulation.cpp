@@ -234,6 +234,10 @@ TEST(Manipulation, BadInputHasItsOwnCode)
   EXPECT_EQ(planner.plan("puck", at(5, 5, 0), o).code, ssg::TaskCode::NO_GOAL_ARM);
   // Inside r3's reach sphere but not on its tool circle: no arm configuration puts it there.
   EXPECT_EQ(planner.plan("puck", at(1.1, 0, 0), o).code, ssg::TaskCode::NO_IK_SOLUTION);
+  // A goal inside another arm's base.
+  const auto inside = planner.plan("puck", at(0.5, 0, 0), o);
+  EXPECT_EQ(inside.code, ssg::TaskCode::GOAL_IN_COLLISION) << inside.message;
+  EXPECT_NE(inside.message.find("r2/base_link"), std::string::npos) << inside.message;
   // The planner still serves after the failures.
   EXPECT_TRUE(planner.plan("puck", at(1.299, 0, 0), o).ok());
 

@@ -108,6 +108,9 @@ public:
   /// Least distance from arm @p arm at @p q (links and held object) to everything it may
   /// not touch [m]; 0 when in contact.
   double clearance(int arm, const std::vector<double>& q) const;
+  /// The owner names of what a solid @p shape at @p pose (world) would touch: obstacles,
+  /// free objects, the octree, the robots' bodies, and (with @p arms) the arms where they are.
+  std::vector<std::string> shapeContacts(const Shape& shape, const Eigen::Isometry3d& pose, bool arms = true) const;
   /// Least distance from the point @p p to any obstacle, object, octree or robot link [m].
   double pointClearance(const Eigen::Vector3d& p) const;
 

@@ -922,6 +922,34 @@ double CollisionWorld::clearance(int a, const std::vector<double>& q) const
   return best;
 }
 
+std::vector<std::string> CollisionWorld::shapeContacts(const Shape& shape, const Eigen::Isometry3d& pose,
+                                                       bool arms) const
+{
+  Impl& w = *impl_;
+  w.poseOthers(-1);
+  auto probe = w.makeElement(w.ownerId("probe"), makeGeometry(shape), Eigen::Isometry3d::Identity());
+  probe->place(pose);
+  std::vector<int> arm_owners;
+  if (!arms)
+    for (const auto& a : w.arms)
+    {
+      for (const auto& e : a.elements)
+        arm_owners.push_back(e->owner);
+      if (a.held)
+        arm_owners.push_back(a.held->owner);
+    }
+  std::vector<std::pair<std::string, std::string>> hits;
+  w.forEachOther(-1, probe->obj->getAABB(), [&](const Impl::Element& y) {
+    if (std::find(arm_owners.begin(), arm_owners.end(), y.owner) == arm_owners.end())
+      w.collide(*probe, y, &hits);
+    return false;
+  });
+  std::vector<std::string> out;
+  for (const auto& [x, y] : hits)
+    out.push_back(y);
+  return out;
+}
+
 double CollisionWorld::pointClearance(const Eigen::Vector3d& p) const
 {
   Impl& w = *impl_;

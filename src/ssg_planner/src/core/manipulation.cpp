@@ -151,6 +151,16 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   if (!goal.matrix().allFinite())
     return finish(TaskCode::INVALID_INPUT, "the goal pose is not finite");
   const Eigen::Isometry3d start_pose = world_.objectPose(object);
+  {
+    // The object at its goal, a little smaller (it may rest on a table), must be clear of
+    // everything that stays where it is (the arms move).
+    Shape inner = body->shape;
+    for (double& d : inner.dimensions)
+      d = std::max(1e-4, d - 0.01);
+    for (const auto& hit : collision_->shapeContacts(inner, goal, false))
+      if (hit != "object/" + object)
+        return finish(TaskCode::GOAL_IN_COLLISION, "the object at its goal would be inside " + hit);
+  }
 
   // Stage 1: arm sets and arm sequence on the graph (Algorithm 2, lines 1-5).
   const auto t_seq = Clock::now();
