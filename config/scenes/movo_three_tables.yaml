@@ -40,7 +40,7 @@ objects:
   - {name: cereal, shape: box, dimensions: [0.06, 0.14, 0.20], pose: {xyz: [0.3, 1.0, 0.84]}, mass: 0.3}
 tasks:
   - {name: pringles_to_table1, object: pringles, goal: {xyz: [0.4, -0.5, 0.90]}}
-  - {name: cereal_to_table1, object: cereal, goal: {xyz: [0.2, -0.6, 0.94]}}
+  - {name: cereal_to_table1, object: cereal, goal: {xyz: [0.32, -0.6, 0.94]}}
 cameras:
   - name: head_kinect
     parent: movo/kinect_optical_frame
