@@ -1,8 +1,8 @@
 cmake_minimum_required(VERSION 3.10)
 project(ssg_msgs)
 
-find_package(catkin REQUIRED COMPONENTS actionlib_msgs geometry_msgs message_generation shape_msgs std_msgs
-  trajectory_msgs)
+find_package(catkin REQUIRED COMPONENTS actionlib_msgs geometry_msgs message_generation sensor_msgs shape_msgs
+  std_msgs trajectory_msgs)
 
 add_message_files(FILES
   ArmNode.msg
@@ -18,10 +18,12 @@ add_message_files(FILES
 )
 add_service_files(FILES
   GetArmSequence.srv
+  PlanArmMotion.srv
 )
 add_action_files(FILES
   PlanTransfer.action
 )
-generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs shape_msgs std_msgs trajectory_msgs)
+generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs sensor_msgs shape_msgs std_msgs trajectory_msgs)
 
-catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime shape_msgs std_msgs trajectory_msgs)
+catkin_package(CATKIN_DEPENDS actionlib_msgs geometry_msgs message_runtime sensor_msgs shape_msgs std_msgs
+  trajectory_msgs)

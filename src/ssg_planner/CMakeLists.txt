@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
-  actionlib geometry_msgs kdl_parser roscpp shape_msgs ssg_msgs std_msgs tf2 tf2_ros trajectory_msgs
+  actionlib geometry_msgs kdl_parser roscpp sensor_msgs shape_msgs ssg_msgs std_msgs tf2 tf2_ros trajectory_msgs
   visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(orocos_kdl REQUIRED)
@@ -23,7 +23,8 @@ find_package(NLopt REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ssg_core
-  CATKIN_DEPENDS actionlib geometry_msgs kdl_parser roscpp shape_msgs ssg_msgs std_msgs tf2 tf2_ros trajectory_msgs
+  CATKIN_DEPENDS actionlib geometry_msgs kdl_parser roscpp sensor_msgs shape_msgs ssg_msgs std_msgs tf2 tf2_ros
+    trajectory_msgs
     visualization_msgs
   DEPENDS EIGEN3 orocos_kdl urdfdom OCTOMAP
 )
@@ -52,12 +53,16 @@ target_link_libraries(ssg_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES} ${kd
   fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES} NLopt::nlopt)
 
 # ---- ROS layer --------------------------------------------------------------------
-add_library(ssg_ros src/ros/conversions.cpp src/ros/dssg_node.cpp src/ros/markers.cpp src/ros/transfer_planner_node.cpp)
+add_library(ssg_ros src/ros/arm_planner_node.cpp src/ros/conversions.cpp src/ros/dssg_node.cpp src/ros/markers.cpp
+  src/ros/transfer_planner_node.cpp)
 target_link_libraries(ssg_ros ssg_core ${catkin_LIBRARIES})
 add_dependencies(ssg_ros ${catkin_EXPORTED_TARGETS})
 
 add_executable(dssg_node src/nodes/dssg_node_main.cpp)
 target_link_libraries(dssg_node ssg_ros)
+
+add_executable(arm_planner_node src/nodes/arm_planner_main.cpp)
+target_link_libraries(arm_planner_node ssg_ros)
 
 add_executable(transfer_planner_node src/nodes/transfer_planner_main.cpp)
 target_link_libraries(transfer_planner_node ssg_ros)
@@ -78,7 +83,7 @@ target_link_libraries(bench_plan ssg_core)
 add_executable(bench_graph bench/bench_graph.cpp)
 target_link_libraries(bench_graph ssg_core)
 
-install(TARGETS bench_graph bench_plan dssg_node scene_obstacles_node ssg_core ssg_graph ssg_plan ssg_ros
+install(TARGETS arm_planner_node bench_graph bench_plan dssg_node scene_obstacles_node ssg_core ssg_graph ssg_plan ssg_ros
   transfer_planner_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -104,4 +109,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/dssg_node.test)
   add_rostest(test/dssg_launch.test)
   add_rostest(test/transfer_planner.test)
+  add_rostest(test/arm_planner.test)
 endif()

@@ -18,6 +18,7 @@
   <depend>ssg_msgs</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
   <depend>shape_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>tf2</depend>

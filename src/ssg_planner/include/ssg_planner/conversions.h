@@ -17,6 +17,7 @@
 #include "ssg_core/graph.h"
 #include "ssg_core/manipulation.h"
 #include "ssg_core/sequence.h"
+#include "ssg_core/world.h"
 
 namespace ssg
 {
@@ -42,6 +43,13 @@ ssg_msgs::MeetPoint toMsg(const SharedSpaceGraph& graph, const MeetPoint& mp);
 /// @p out is left as it was.
 bool fromMsg(const ssg_msgs::ObstacleArray& msg, std::vector<Obstacle>& out, std::string& error);
 ssg_msgs::Obstacle toMsg(const Obstacle& obstacle);
+
+/// Moves the World's arms to the base poses of a D-SSG message (arms it does not know
+/// are reported in @p warnings). @return true when the graph changed.
+bool applyGraph(World& world, const ssg_msgs::SharedSpaceGraph& msg, std::string& warnings);
+/// Replaces the World's obstacles by a message's (graph frame). @return false (why in
+/// @p error) on a malformed message or another frame; the World is then unchanged.
+bool applyObstacles(World& world, const ssg_msgs::ObstacleArray& msg, std::string& error);
 
 /// A task plan as a message: arm ids from @p world, one JointTrajectory per leg.
 ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& plan);

@@ -275,4 +275,36 @@ int resultCode(TaskCode c)
   }
   return R::FAILURE;
 }
+bool applyGraph(World& world, const ssg_msgs::SharedSpaceGraph& msg, std::string& warnings)
+{
+  auto& graph = world.graph();
+  std::vector<std::pair<int, Eigen::Isometry3d>> moves;
+  for (const auto& n : msg.nodes)
+  {
+    const int i = graph.find(n.id);
+    Eigen::Isometry3d pose;
+    std::string why;
+    if (i < 0)
+      warnings += "graph node '" + n.id + "' is no arm of the scene; ";
+    else if (!fromMsg(n.base_pose, pose, why))
+      warnings += "graph node '" + n.id + "': " + why + "; ";
+    else
+      moves.emplace_back(i, pose);
+  }
+  return !graph.setBasePoses(moves).empty();
+}
+
+bool applyObstacles(World& world, const ssg_msgs::ObstacleArray& msg, std::string& error)
+{
+  std::vector<Obstacle> obstacles;
+  if (!fromMsg(msg, obstacles, error))
+    return false;
+  if (!msg.header.frame_id.empty() && msg.header.frame_id != world.scene().frame)
+  {
+    error = "obstacles in frame '" + msg.header.frame_id + "', expected '" + world.scene().frame + "'";
+    return false;
+  }
+  world.graph().setObstacles(std::move(obstacles));
+  return true;
+}
 }  // namespace ssg

@@ -83,43 +83,23 @@ void TransferPlannerNode::onCancel(GoalHandle gh)
 void TransferPlannerNode::onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg)
 {
   std::lock_guard<std::mutex> lock(world_mutex_);
-  auto& graph = world_->graph();
-  std::vector<std::pair<int, Eigen::Isometry3d>> moves;
-  for (const auto& n : msg->nodes)
-  {
-    const int i = graph.find(n.id);
-    Eigen::Isometry3d pose;
-    std::string why;
-    if (i < 0 || !fromMsg(n.base_pose, pose, why))
-    {
-      ROS_WARN_THROTTLE(10.0, "transfer_planner: graph node '%s' ignored: %s", n.id.c_str(),
-                        i < 0 ? "no such arm in the scene" : why.c_str());
-      continue;
-    }
-    moves.emplace_back(i, pose);
-  }
-  if (!graph.setBasePoses(moves).empty())
+  std::string warnings;
+  if (applyGraph(*world_, *msg, warnings))
     planner_.reset();
+  if (!warnings.empty())
+    ROS_WARN_THROTTLE(10.0, "transfer_planner: %s", warnings.c_str());
   graph_version_ = msg->version;
 }
 
 void TransferPlannerNode::onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg)
 {
-  std::vector<Obstacle> obstacles;
+  std::lock_guard<std::mutex> lock(world_mutex_);
   std::string error;
-  if (!fromMsg(*msg, obstacles, error))
+  if (!applyObstacles(*world_, *msg, error))
   {
     ROS_WARN("transfer_planner: ignoring an obstacle message: %s", error.c_str());
     return;
   }
-  std::lock_guard<std::mutex> lock(world_mutex_);
-  if (!msg->header.frame_id.empty() && msg->header.frame_id != world_->scene().frame)
-  {
-    ROS_WARN("transfer_planner: ignoring obstacles in frame '%s' (expected '%s')", msg->header.frame_id.c_str(),
-             world_->scene().frame.c_str());
-    return;
-  }
-  world_->graph().setObstacles(std::move(obstacles));
   planner_.reset();
 }
 
