@@ -458,7 +458,6 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   }
   else
   {
-    const auto t_place = Clock::now();
     const std::vector<double> here = cw.configuration(cl);
     bool found = false;
     std::vector<std::string> sup;
@@ -478,7 +477,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
         Eigen::Isometry3d op = goal;
         if (flip)
           op.linear() = op.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-        if (!p.ik(op * holding.inverse(), here, probe, q_place))
+        const auto tm = Clock::now();
+        const bool solved = p.ik(op * holding.inverse(), here, probe, q_place);
+        t_motion += ms(tm, Clock::now());
+        t_ik += ms(tm, Clock::now());
+        if (!solved)
           continue;
         sup = supports(last, q_place);
         allowSupports(sup, true);
@@ -492,8 +495,6 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
         }
       }
     }
-    t_motion += ms(t_place, Clock::now());
-    t_ik += ms(t_place, Clock::now());
     if (!found)
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
                                                   " at the goal");
