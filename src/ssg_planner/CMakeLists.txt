@@ -54,7 +54,7 @@ target_link_libraries(ssg_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES} ${kd
 
 # ---- ROS layer --------------------------------------------------------------------
 add_library(ssg_ros src/ros/arm_planner_node.cpp src/ros/conversions.cpp src/ros/dssg_node.cpp src/ros/markers.cpp
-  src/ros/transfer_planner_node.cpp)
+  src/ros/node_util.cpp src/ros/transfer_planner_node.cpp)
 target_link_libraries(ssg_ros ssg_core ${catkin_LIBRARIES})
 add_dependencies(ssg_ros ${catkin_EXPORTED_TARGETS})
 

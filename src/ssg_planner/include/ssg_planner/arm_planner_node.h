@@ -39,7 +39,7 @@ private:
   void onJointStates(const sensor_msgs::JointState::ConstPtr& msg);
 
   ros::NodeHandle nh_, pnh_;
-  std::string scene_file_, robots_dir_, arm_id_;
+  std::string arm_id_;
   std::optional<World> world_;
   std::unique_ptr<ManipulationPlanner> planner_;  // its collision world; rebuilt when the world changed
   std::size_t arm_ = 0;                           // index into World::arms()

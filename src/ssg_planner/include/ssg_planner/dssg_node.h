@@ -32,7 +32,7 @@ class DssgNode
 {
 public:
   /// @throws std::runtime_error (with the reason) when a required parameter is missing
-  /// or the scene cannot be loaded.
+  /// or the scene cannot be loaded (see loadWorld).
   DssgNode(ros::NodeHandle nh, ros::NodeHandle pnh);
 
 private:
@@ -46,7 +46,7 @@ private:
   std::vector<DrawnSequence> taskSequences() const;
 
   ros::NodeHandle nh_, pnh_;
-  std::string scene_file_, robots_dir_, world_frame_;
+  std::string world_frame_;
   double update_rate_ = 10.0;
   double position_tolerance_ = 1e-3, angle_tolerance_ = 1e-3;
   std::optional<World> world_;

@@ -38,7 +38,6 @@ private:
   using Server = actionlib::ActionServer<ssg_msgs::PlanTransferAction>;
   using GoalHandle = Server::GoalHandle;
 
-  void readParameters();
   void onGoal(GoalHandle gh);
   void onCancel(GoalHandle gh);
   void onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg);
@@ -47,7 +46,6 @@ private:
   void plan(GoalHandle gh);
 
   ros::NodeHandle nh_, pnh_;
-  std::string scene_file_, robots_dir_;
   std::optional<World> world_;
   std::unique_ptr<ManipulationPlanner> planner_;  // rebuilt when the world changed
   std::uint64_t graph_version_ = 0;

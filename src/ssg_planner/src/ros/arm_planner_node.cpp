@@ -6,22 +6,14 @@
 #include <stdexcept>
 
 #include "ssg_planner/conversions.h"
+#include "ssg_planner/node_util.h"
 
 namespace ssg
 {
 ArmPlannerNode::ArmPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh)
 {
   readParameters();
-  WorldOptions opts;
-  opts.robots_dir = robots_dir_;
-  try
-  {
-    world_.emplace(World::load(scene_file_, opts));
-  }
-  catch (const std::exception& e)
-  {
-    throw std::runtime_error(std::string("cannot load the scene: ") + e.what());
-  }
+  world_.emplace(loadWorld(pnh_));
   bool found = false;
   for (std::size_t i = 0; i < world_->arms().size() && !found; ++i)
     if (world_->arms()[i].id == arm_id_)
@@ -41,11 +33,8 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh
 
 void ArmPlannerNode::readParameters()
 {
-  if (!pnh_.getParam("scene", scene_file_) || scene_file_.empty())
-    throw std::runtime_error("required parameter ~scene (path of the scene file) is not set");
   if (!pnh_.getParam("arm", arm_id_) || arm_id_.empty())
     throw std::runtime_error("required parameter ~arm (<robot>/<arm>) is not set");
-  pnh_.param<std::string>("robots_dir", robots_dir_, "");
 }
 
 void ArmPlannerNode::onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg)

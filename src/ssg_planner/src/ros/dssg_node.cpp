@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "ssg_planner/conversions.h"
+#include "ssg_planner/node_util.h"
 
 namespace ssg
 {
@@ -33,16 +34,7 @@ DssgNode::DssgNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_)
 {
   readParameters();
-  WorldOptions opts;
-  opts.robots_dir = robots_dir_;
-  try
-  {
-    world_.emplace(World::load(scene_file_, opts));
-  }
-  catch (const std::exception& e)
-  {
-    throw std::runtime_error(std::string("cannot load the scene: ") + e.what());
-  }
+  world_.emplace(loadWorld(pnh_));
   if (world_frame_.empty())
     world_frame_ = world_->scene().frame;
 
@@ -63,9 +55,6 @@ DssgNode::DssgNode(ros::NodeHandle nh, ros::NodeHandle pnh)
 
 void DssgNode::readParameters()
 {
-  if (!pnh_.getParam("scene", scene_file_) || scene_file_.empty())
-    throw std::runtime_error("required parameter ~scene (path of the scene file) is not set");
-  pnh_.param<std::string>("robots_dir", robots_dir_, "");
   pnh_.param<std::string>("world_frame", world_frame_, "");
   pnh_.param("update_rate", update_rate_, 10.0);
   if (!(update_rate_ > 0.0))

@@ -6,22 +6,13 @@
 #include <stdexcept>
 
 #include "ssg_planner/conversions.h"
+#include "ssg_planner/node_util.h"
 
 namespace ssg
 {
 TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh)
 {
-  readParameters();
-  WorldOptions opts;
-  opts.robots_dir = robots_dir_;
-  try
-  {
-    world_.emplace(World::load(scene_file_, opts));
-  }
-  catch (const std::exception& e)
-  {
-    throw std::runtime_error(std::string("cannot load the scene: ") + e.what());
-  }
+  world_.emplace(loadWorld(pnh_));
   graph_version_ = world_->graph().version();
   graph_sub_ = nh_.subscribe("graph", 1, &TransferPlannerNode::onGraph, this);
   obstacle_sub_ = nh_.subscribe("obstacles", 1, &TransferPlannerNode::onObstacles, this);
@@ -42,13 +33,6 @@ TransferPlannerNode::~TransferPlannerNode()
   queue_cv_.notify_all();
   if (worker_.joinable())
     worker_.join();
-}
-
-void TransferPlannerNode::readParameters()
-{
-  if (!pnh_.getParam("scene", scene_file_) || scene_file_.empty())
-    throw std::runtime_error("required parameter ~scene (path of the scene file) is not set");
-  pnh_.param<std::string>("robots_dir", robots_dir_, "");
 }
 
 void TransferPlannerNode::onGoal(GoalHandle gh)
