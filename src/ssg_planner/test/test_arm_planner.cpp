@@ -10,10 +10,6 @@
 
 namespace
 {
-std::shared_ptr<const ssg::RobotModel> model(const std::string& name, const std::map<std::string, std::string>& args = {})
-{
-  return std::make_shared<ssg::RobotModel>(ssg::expandXacro(ssg_test::robotsDir() + "/" + name + ".urdf.xacro", args));
-}
 
 Eigen::Isometry3d at(double x, double y, double z)
 {
@@ -76,7 +72,7 @@ struct Planar3 : ::testing::Test
   int arm = -1;
   void SetUp() override
   {
-    auto m = model("planar_arm", {{"links", "0.3 0.3 0.15"}});
+    auto m = ssg_test::robotModel("planar_arm", {{"links", "0.3 0.3 0.15"}});
     world.addRobot("r1", m, at(0, 0, 0), {}, {{"r1/arm", std::make_shared<ssg::ArmModel>(m->arm("base_link", "tool_link"))}});
     arm = world.arm("r1/arm");
     // A wall across the straight swing from +y to -y.
@@ -163,16 +159,9 @@ TEST_F(Planar3, InverseKinematicsReachesPositions)
 
 TEST(ArmPlanner, MovoArmReachesOverTheTable)
 {
-  auto m = model("movo");
   ssg::CollisionWorld world;
-  world.addRobot("movo", m, at(0, 0, 0), {{"linear_joint", 0.35}},
-                 {{"movo/right", std::make_shared<ssg::ArmModel>(m->arm("right_base_link", "right_ee_link"))},
-                  {"movo/left", std::make_shared<ssg::ArmModel>(m->arm("left_base_link", "left_ee_link"))}});
-  const int r = world.arm("movo/right"), l = world.arm("movo/left");
-  const std::vector<double> right_home = {-1.5, -0.2, -0.15, -2.0, 2.0, -1.24, -1.1};
-  const std::vector<double> left_home = {1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1};
-  world.setConfiguration(r, right_home);
-  world.setConfiguration(l, left_home);
+  const auto [r, l] = ssg_test::addMovoAtHome(world);
+  const std::vector<double>& left_home = ssg_test::MOVO_LEFT_HOME;
   world.addObstacle(box("table", {0.9, 0.0, 0.37}, {0.6, 1.2, 0.74}));
   ssg::ArmPlanner planner(world, l);
   // The tool point above the table, pointing down (the approach axis is the tool's x).

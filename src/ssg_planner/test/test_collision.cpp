@@ -9,11 +9,6 @@
 
 namespace
 {
-std::shared_ptr<const ssg::RobotModel> model(const std::string& name, const std::map<std::string, std::string>& args = {})
-{
-  return std::make_shared<ssg::RobotModel>(
-      ssg::expandXacro(ssg_test::robotsDir() + "/" + name + ".urdf.xacro", args));
-}
 
 Eigen::Isometry3d at(double x, double y, double z, double yaw = 0.0)
 {
@@ -40,7 +35,7 @@ struct PlanarPair : ::testing::Test
   int a = -1, b = -1;
   void SetUp() override
   {
-    auto m = model("planar_arm", {{"links", "0.3"}});
+    auto m = ssg_test::robotModel("planar_arm", {{"links", "0.3"}});
     world.addRobot("r1", m, at(0, 0, 0), {}, {{"r1/arm", std::make_shared<ssg::ArmModel>(m->arm("base_link", "tool_link"))}});
     world.addRobot("r2", m, at(0.5, 0, 0, M_PI), {},
                    {{"r2/arm", std::make_shared<ssg::ArmModel>(m->arm("base_link", "tool_link"))}});
@@ -112,17 +107,10 @@ TEST_F(PlanarPair, OctreeVoxelsAreObstacles)
 
 TEST(Collision, MovoHomeIsFreeAndArmsCanHitEachOther)
 {
-  auto m = model("movo");
   ssg::CollisionWorld world;
-  const std::map<std::string, double> joints = {{"linear_joint", 0.35}};
-  world.addRobot("movo", m, at(0, 0, 0), joints,
-                 {{"movo/right", std::make_shared<ssg::ArmModel>(m->arm("right_base_link", "right_ee_link"))},
-                  {"movo/left", std::make_shared<ssg::ArmModel>(m->arm("left_base_link", "left_ee_link"))}});
-  const int r = world.arm("movo/right"), l = world.arm("movo/left");
-  const std::vector<double> right_home = {-1.5, -0.2, -0.15, -2.0, 2.0, -1.24, -1.1};
-  const std::vector<double> left_home = {1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1};
-  world.setConfiguration(r, right_home);
-  world.setConfiguration(l, left_home);
+  const auto [r, l] = ssg_test::addMovoAtHome(world);
+  const std::vector<double>& right_home = ssg_test::MOVO_RIGHT_HOME;
+  const std::vector<double>& left_home = ssg_test::MOVO_LEFT_HOME;
   for (const auto& [x, y] : world.contacts(r, right_home))
     ADD_FAILURE() << "home contact " << x << " - " << y;
   for (const auto& [x, y] : world.contacts(l, left_home))

@@ -6,6 +6,13 @@
 #include <string>
 #include <unistd.h>
 
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "ssg_core/collision_world.h"
+#include "ssg_core/robot_model.h"
+
 namespace ssg_test
 {
 inline std::string top()
@@ -42,5 +49,29 @@ inline std::string writeFile(const std::string& name, const std::string& text)
   const std::string path = tempDir() + "/" + name;
   std::ofstream(path) << text;
   return path;
+}
+/// A robot model of config/robots, expanded with @p args.
+inline std::shared_ptr<const ssg::RobotModel> robotModel(const std::string& name,
+                                                         const std::map<std::string, std::string>& args = {})
+{
+  return std::make_shared<ssg::RobotModel>(ssg::expandXacro(robotsDir() + "/" + name + ".urdf.xacro", args));
+}
+
+/// The thesis's movo_homed configurations of the MOVO's arms [rad].
+inline const std::vector<double> MOVO_RIGHT_HOME = {-1.5, -0.2, -0.15, -2.0, 2.0, -1.24, -1.1};
+inline const std::vector<double> MOVO_LEFT_HOME = {1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1};
+
+/// Adds a MOVO at the origin (torso at 0.35 m) with both arms at home.
+/// @return the collision-world indices of its right and left arms.
+inline std::pair<int, int> addMovoAtHome(ssg::CollisionWorld& world)
+{
+  auto m = robotModel("movo");
+  world.addRobot("movo", m, Eigen::Isometry3d::Identity(), {{"linear_joint", 0.35}},
+                 {{"movo/right", std::make_shared<ssg::ArmModel>(m->arm("right_base_link", "right_ee_link"))},
+                  {"movo/left", std::make_shared<ssg::ArmModel>(m->arm("left_base_link", "left_ee_link"))}});
+  const int r = world.arm("movo/right"), l = world.arm("movo/left");
+  world.setConfiguration(r, MOVO_RIGHT_HOME);
+  world.setConfiguration(l, MOVO_LEFT_HOME);
+  return {r, l};
 }
 }  // namespace ssg_test
