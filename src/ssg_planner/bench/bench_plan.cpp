@@ -12,6 +12,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -69,6 +71,45 @@ void row(const std::string& scene, const std::string& task, const char* planner,
                  static_cast<double>(st.ok) / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95));
 }
 
+/// Microseconds per state check of the first arm of @p world at random configurations
+/// within its limits (fixed seed): the yes/no test and the clearance bound the motion
+/// validator uses (capped at @p cap), medians over batches of 1000.
+void stateChecks(const ssg::World& world, double cap)
+{
+  ssg::ManipulationPlanner planner(world);
+  ssg::CollisionWorld& cw = planner.collisionWorld();
+  const int arm = planner.collisionArm(0);
+  std::mt19937_64 rng(1);
+  std::vector<std::vector<double>> qs;
+  for (int n = 0; n < 1000; ++n)
+  {
+    std::vector<double> q;
+    for (const auto& l : cw.armModel(arm).limits())
+      q.push_back(std::uniform_real_distribution<double>(l.continuous ? -M_PI : l.lower,
+                                                         l.continuous ? M_PI : l.upper)(rng));
+    qs.push_back(q);
+  }
+  auto time = [&](double c) {
+    std::vector<double> us;
+    int hits = 0;
+    for (int batch = 0; batch < 20; ++batch)
+    {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (const auto& q : qs)
+        hits += cw.clearanceBound(arm, q, c) < 0.0;
+      us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+                   static_cast<double>(qs.size()));
+    }
+    return std::make_pair(percentile(us, 0.5), hits / 20);
+  };
+  const auto [check_us, colliding] = time(0.0);
+  const auto [bound_us, unused] = time(cap);
+  (void)unused;
+  std::printf("State checks, %s arm %s, %zu random configurations (%d in collision): yes/no %.2f us, "
+              "clearance bound to %.2f m %.2f us (medians of 20 runs).\n\n",
+              world.scene().name.c_str(), world.arms()[0].id.c_str(), qs.size(), colliding, check_us, cap, bound_us);
+}
+
 std::string chainScene(int n)
 {
   std::string s = "name: chain_" + std::to_string(n) + "\ngraph: {reach_model: sphere, weight: hops}\nrobots:\n";
@@ -82,7 +123,22 @@ std::string chainScene(int n)
 }
 }  // namespace
 
+int benchMain(int argc, char** argv);
+
 int main(int argc, char** argv)
+{
+  try
+  {
+    return benchMain(argc, argv);
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "bench_plan: %s\n", e.what());
+    return 1;
+  }
+}
+
+int benchMain(int argc, char** argv)
 {
   int seeds = 50, chains = 0, chain_seeds = 10;
   double time_limit = 5.0;
@@ -106,6 +162,8 @@ int main(int argc, char** argv)
     else
       scenes.push_back(a);
   }
+  if (!scenes.empty())
+    stateChecks(ssg::World::load(scenes.front()), ssg::PlanOptions().clearance_cap);
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
   if (csv)
     std::fprintf(csv, "scene,task,planner,arms,runs,success,median_ms,p95_ms\n");

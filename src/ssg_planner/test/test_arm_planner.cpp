@@ -187,3 +187,61 @@ TEST(ArmPlanner, MovoArmReachesOverTheTable)
   }
   EXPECT_GE(ok, 19);
 }
+
+TEST(ArmPlanner, SweptMotionChecksAreSoundAndAgreeWithDenseChecks)
+{
+  // Straight moves only (no time for a tree): the swept check passes a move only when a
+  // dense check at 0.001 rad finds it free, and agrees with OMPL's discrete check at
+  // 0.005 rad on nearly every move.
+  ssg::CollisionWorld world;
+  const auto [r, l] = ssg_test::addMovoAtHome(world);
+  world.addObstacle(box("table", {0.9, 0.0, 0.37}, {0.6, 1.2, 0.74}));
+  world.addObstacle(box("post", {0.5, 0.4, 1.0}, {0.1, 0.1, 0.6}));
+  ssg::ArmPlanner planner(world, l);
+  std::mt19937_64 rng(17);
+  auto random_valid = [&] {
+    while (true)
+    {
+      std::vector<double> q;
+      for (const auto& lim : world.armModel(l).limits())
+        q.push_back(std::uniform_real_distribution<double>(lim.continuous ? -M_PI : lim.lower,
+                                                           lim.continuous ? M_PI : lim.upper)(rng));
+      if (planner.valid(q))
+        return q;
+    }
+  };
+  int moves = 0, swept_free = 0, agree = 0;
+  for (int n = 0; n < 300; ++n)
+  {
+    const auto a = random_valid();
+    auto b = random_valid();
+    for (std::size_t j = 0; j < b.size(); ++j)  // shorter moves cross fewer things
+      b[j] = a[j] + 0.5 * (b[j] - a[j]);
+    if (!planner.valid(b))
+      continue;
+    ssg::PlanOptions o;
+    o.time_limit = 0.0;
+    const bool swept = planner.plan(a, b, o).ok();
+    o.swept_checks = false;
+    const bool discrete = planner.plan(a, b, o).ok();
+    ++moves;
+    agree += swept == discrete;
+    if (!swept)
+      continue;
+    ++swept_free;
+    double len = 0.0;
+    for (std::size_t j = 0; j < a.size(); ++j)
+      len = std::max(len, std::abs(b[j] - a[j]));
+    const int steps = std::max(1, static_cast<int>(std::ceil(len / 0.001)));
+    for (int i = 0; i <= steps; ++i)
+    {
+      std::vector<double> q(a.size());
+      for (std::size_t j = 0; j < q.size(); ++j)
+        q[j] = a[j] + (b[j] - a[j]) * i / steps;
+      ASSERT_FALSE(world.inCollision(l, q)) << "move " << n << " passed but collides at " << i << "/" << steps;
+    }
+  }
+  EXPECT_GT(moves, 100);
+  EXPECT_GT(swept_free, 20);
+  EXPECT_GE(agree, moves * 95 / 100);
+}

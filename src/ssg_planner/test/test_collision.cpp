@@ -3,6 +3,7 @@
 #include <octomap/OcTree.h>
 
 #include <random>
+#include <tuple>
 
 #include "ssg_core/collision_world.h"
 #include "test_helpers.h"
@@ -173,4 +174,88 @@ TEST_F(PlanarPair, CapsuleBoxTestsMatchADenseSearch)
   }
   EXPECT_GT(cases, 300);
   EXPECT_EQ(agree, cases);
+}
+
+namespace
+{
+/// The MOVO at home before a table and a box, the left arm holding a cylinder.
+struct MovoScene : ::testing::Test
+{
+  ssg::CollisionWorld world;
+  int r = -1, l = -1;
+  std::mt19937_64 rng{11};
+  void SetUp() override
+  {
+    std::tie(r, l) = ssg_test::addMovoAtHome(world);
+    ssg::Obstacle table;
+    table.id = "table";
+    table.shape.type = ssg::Shape::BOX;
+    table.shape.dimensions = {0.6, 1.2, 0.05};
+    table.pose = at(0.75, 0.0, 0.72);
+    world.addObstacle(table);
+    ssg::Obstacle post = table;
+    post.id = "post";
+    post.shape.dimensions = {0.1, 0.1, 0.6};
+    post.pose = at(0.55, 0.45, 1.0, 0.4);
+    world.addObstacle(post);
+    ssg::Shape can;
+    can.type = ssg::Shape::CYLINDER;
+    can.dimensions = {0.035, 0.12};
+    world.attach(l, "can", can, at(0.0, 0.0, 0.06));
+  }
+  std::vector<double> randomQ(int arm)
+  {
+    std::vector<double> q;
+    for (const auto& lim : world.armModel(arm).limits())
+      q.push_back(std::uniform_real_distribution<double>(lim.continuous ? -M_PI : lim.lower,
+                                                         lim.continuous ? M_PI : lim.upper)(rng));
+    return q;
+  }
+};
+}  // namespace
+
+TEST_F(MovoScene, ClearanceBoundIsALowerBoundAndAgreesOnContact)
+{
+  int free = 0, bounded = 0;
+  for (int n = 0; n < 2000; ++n)
+  {
+    const auto q = randomQ(l);
+    const double cap = n % 2 ? 0.05 : 0.5;
+    const double b = world.clearanceBound(l, q, cap);
+    const bool hit = world.inCollision(l, q);
+    ASSERT_EQ(b < 0.0, hit) << "sample " << n;
+    if (hit)
+      continue;
+    ++free;
+    const double c = world.clearance(l, q);
+    EXPECT_LE(b, std::min(cap, c) + 1e-9) << "sample " << n;
+    bounded += b > 0.0;
+  }
+  EXPECT_GT(free, 200);
+  EXPECT_GT(bounded, free / 2);  // the bound is useful, not just 0
+}
+
+TEST_F(MovoScene, SweepRadiiBoundHowFarTheArmMoves)
+{
+  const auto radii = world.sweepRadii(l);
+  ASSERT_EQ(radii.size(), 7u);
+  std::normal_distribution<double> step(0.0, 0.05);
+  for (int n = 0; n < 1000; ++n)
+  {
+    const auto q1 = randomQ(l);
+    auto q2 = q1;
+    double bound = 0.0;
+    for (std::size_t j = 0; j < q2.size(); ++j)
+    {
+      q2[j] += step(rng);
+      bound += radii[j] * std::abs(q2[j] - q1[j]);
+    }
+    // The tool point, and the clearance (1-Lipschitz in how far any point of the arm or
+    // the held can moves), move by no more than the bound.
+    const double tool = (world.toolPose(l, q2).translation() - world.toolPose(l, q1).translation()).norm();
+    EXPECT_LE(tool, bound + 1e-9);
+    if (world.inCollision(l, q1) || world.inCollision(l, q2))
+      continue;
+    EXPECT_LE(std::abs(world.clearance(l, q2) - world.clearance(l, q1)), bound + 1e-6) << "sample " << n;
+  }
 }

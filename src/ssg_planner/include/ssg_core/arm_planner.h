@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,13 @@ struct PlanOptions
   /// Largest joint step between checked states [rad]. With links padded by p (see
   /// ManipulationPlanner) and a reach L, 2 p / L keeps the true shapes clear in between.
   double resolution = 0.005;
+  /// Motions checked with a clearance certificate (CollisionWorld::clearanceBound and
+  /// sweepRadii): a state with clearance c clears the stretch of a move that cannot
+  /// bring any point nearer than c; `resolution` is the step where c is too small.
+  /// False: every state at `resolution` along the move (OMPL's discrete validator).
+  bool swept_checks = true;
+  double clearance_cap = 0.05;       ///< clearance computed up to this much [m]
+  double range = 2.0;                ///< the planner's longest tree edge [rad]; 0: OMPL's default
   double acceleration = 1.0;         ///< joint acceleration limit [rad/s^2]
   double sample_period = 0.05;       ///< time between trajectory points [s]
 };
@@ -72,7 +80,10 @@ struct IkOptions
   Eigen::Vector3d roll_axis = Eigen::Vector3d::UnitZ();
   double position_tolerance = 1e-3;    ///< [m]
   double angle_tolerance = 1e-2;       ///< [rad]
-  int restarts = 30;                   ///< random seeds within the limits
+  int restarts = 30;                   ///< random seeds within the limits (per goal)
+  /// Solutions to find before taking the one nearest the reference (the first attempt
+  /// starts from the reference, so its solution is usually the nearest).
+  int solutions = 1;
   bool collision_free = true;          ///< reject solutions in collision
   std::uint64_t seed = 1;
 };
@@ -93,6 +104,12 @@ public:
   /// one nearest @p reference among the solutions found. @return false when none.
   bool ik(const Eigen::Isometry3d& goal, const std::vector<double>& reference, const IkOptions& options,
           std::vector<double>& q) const;
+  /// The same for several alternative tool poses: attempts take the goals in turn (each
+  /// from the reference first, then from random seeds). Solutions that @p accept (when
+  /// given) turns down are passed over.
+  bool ik(const std::vector<Eigen::Isometry3d>& goals, const std::vector<double>& reference,
+          const IkOptions& options, std::vector<double>& q,
+          const std::function<bool(const std::vector<double>&)>& accept = {}) const;
   /// True when @p q is within the limits and collision-free.
   bool valid(const std::vector<double>& q) const;
   /// Times a joint path: straight segments with a trapezoidal speed profile each,
@@ -116,6 +133,7 @@ public:
 
 private:
   bool valid(const std::vector<double>& x) const;
+  double clearance(const std::vector<double>& x, double cap) const;
   CollisionWorld& world_;
   std::vector<int> arms_;
 };

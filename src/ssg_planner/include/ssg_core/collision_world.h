@@ -108,6 +108,14 @@ public:
   /// Least distance from arm @p arm at @p q (links and held object) to everything it may
   /// not touch [m]; 0 when in contact.
   double clearance(int arm, const std::vector<double>& q) const;
+  /// For certified motion checks: -1 when arm @p arm at @p q touches anything it may not,
+  /// else a lower bound on its clearance() that is at most @p cap [m] (0 when it is free
+  /// but too close to bound). Cheaper than clearance(); with @p cap 0, inCollision().
+  double clearanceBound(int arm, const std::vector<double>& q, double cap) const;
+  /// For each joint of arm @p arm, how far any point of its links and held object can
+  /// move per unit of that joint's motion, whatever the configuration [m/rad, m/m]: a
+  /// straight joint-space move by dq moves no point by more than sum_j radii[j] |dq_j|.
+  std::vector<double> sweepRadii(int arm) const;
   /// The owner names of what a solid @p shape at @p pose (world) would touch: obstacles,
   /// free objects, the octree, the robots' bodies, and (with @p arms) the arms where they are.
   std::vector<std::string> shapeContacts(const Shape& shape, const Eigen::Isometry3d& pose, bool arms = true) const;

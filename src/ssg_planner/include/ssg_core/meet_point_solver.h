@@ -23,7 +23,7 @@ struct HandoffOptions
   Eigen::Vector3d giver_lateral = Eigen::Vector3d::UnitX();   ///< giver's axis held vertical at the start, tool frame
   int candidates = 24;            ///< candidate points tried, best clearance first
   double min_clearance = 0.005;   ///< both arms' clearance from everything else, grippers aside [m]
-  int feasible = 3;               ///< feasible candidates to find before taking the one with most clearance
+  int feasible = 1;               ///< feasible candidates to find before taking the one with most clearance
   double position_tolerance = 1e-3;  ///< [m]
   double angle_tolerance = 0.02;     ///< [rad]
   std::uint64_t seed = 1;

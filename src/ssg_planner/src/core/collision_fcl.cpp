@@ -112,35 +112,207 @@ std::vector<LinkShape> linkShapes(const urdf::Link& link, double pad = 0.0)
   }
   return out;
 }
+
+/// Distance between segments c1 + s u1 and c2 + t u2, s, t in [-1, 1].
+double segmentDistance(const Eigen::Vector3d& c1, const Eigen::Vector3d& u1, const Eigen::Vector3d& c2,
+                       const Eigen::Vector3d& u2)
+{
+  const Eigen::Vector3d r = c1 - c2;
+  const double a = u1.dot(u1), e = u2.dot(u2), f = u2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a <= 1e-12 && e <= 1e-12)
+    return r.norm();
+  if (a <= 1e-12)
+    t = std::clamp(f / e, -1.0, 1.0);
+  else
+  {
+    const double c = u1.dot(r);
+    if (e <= 1e-12)
+      s = std::clamp(-c / a, -1.0, 1.0);
+    else
+    {
+      const double b = u1.dot(u2), den = a * e - b * b;
+      s = den > 1e-12 ? std::clamp((b * f - c * e) / den, -1.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < -1.0)
+      {
+        t = -1.0;
+        s = std::clamp((-b - c) / a, -1.0, 1.0);
+      }
+      else if (t > 1.0)
+      {
+        t = 1.0;
+        s = std::clamp((b - c) / a, -1.0, 1.0);
+      }
+    }
+  }
+  return (r + s * u1 - t * u2).norm();
+}
+
+/// Exact distance from the segment c + s u (s in [-1, 1], world frame) to the solid box
+/// of half sizes @p h at @p box. The squared distance is a convex, piecewise quadratic
+/// function of s whose pieces change where a coordinate crosses a face plane: each
+/// piece's least value is found in closed form.
+double segmentBoxDistance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, const Eigen::Isometry3d& box,
+                          const Eigen::Vector3d& h)
+{
+  const Eigen::Matrix3d rt = box.linear().transpose();
+  const Eigen::Vector3d p = rt * (c - box.translation()), d = rt * u;
+  double cuts[8];
+  int n = 0;
+  cuts[n++] = -1.0;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(d[i]) > 1e-15)
+      for (double side : {-1.0, 1.0})
+      {
+        const double s = (side * h[i] - p[i]) / d[i];
+        if (s > -1.0 && s < 1.0)
+          cuts[n++] = s;
+      }
+  cuts[n++] = 1.0;
+  for (int k = 1; k < n; ++k)  // insertion sort of at most 8 values
+    for (int m = k; m > 0 && cuts[m - 1] > cuts[m]; --m)
+      std::swap(cuts[m - 1], cuts[m]);
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k + 1 < n; ++k)
+  {
+    const double a = cuts[k], b = cuts[k + 1];
+    if (b - a < 1e-12 && n > 2)
+      continue;
+    const double m = 0.5 * (a + b);
+    double qa = 0.0, qb = 0.0, qc = 0.0;  // qa s^2 + qb s + qc on this piece
+    for (int i = 0; i < 3; ++i)
+    {
+      const double x = p[i] + m * d[i];
+      double off;
+      if (x > h[i])
+        off = p[i] - h[i];
+      else if (x < -h[i])
+        off = p[i] + h[i];
+      else
+        continue;
+      qa += d[i] * d[i];
+      qb += 2.0 * off * d[i];
+      qc += off * off;
+    }
+    const double s = qa > 1e-18 ? std::clamp(-qb / (2.0 * qa), a, b) : a;
+    best = std::min(best, (qa * s + qb) * s + qc);
+  }
+  return std::sqrt(std::max(0.0, best));
+}
+
+/// Squared distance between two axis-aligned boxes (0 when they overlap or touch).
+inline double boxDistance2(const Eigen::Vector3d& alo, const Eigen::Vector3d& ahi, const Eigen::Vector3d& blo,
+                           const Eigen::Vector3d& bhi)
+{
+  double d2 = 0.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    const double g = std::max(blo[i] - ahi[i], alo[i] - bhi[i]);
+    if (g > 0.0)
+      d2 += g * g;
+  }
+  return d2;
+}
 }  // namespace
 
 struct CollisionWorld::Impl
 {
+  /// One collision shape. Spheres and capsules ("round": a segment and a radius) and
+  /// boxes are tested here exactly; cylinders, box pairs and the octree go to FCL, after a
+  /// test of their bounding capsules (a cylinder's own; a box's about its longest axis).
   struct Element
   {
-    int owner = -1;
-    Geometry geom;
-    double capsule_radius = -1.0;  // a capsule or a sphere (half-length 0): tested exactly here
-    double half_length = 0.0;
-    Eigen::Vector3d box_half = Eigen::Vector3d::Constant(-1.0);  // a box: half sizes
-    std::unique_ptr<fcl::CollisionObjectd> obj;
-    Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
-    int anchor = -1;  // arm chain segment that carries it; -1: the arm root
-    Eigen::Isometry3d anchor_to_link = Eigen::Isometry3d::Identity();
-
-    void place(const Eigen::Isometry3d& link_pose)
+    enum Kind
     {
-      obj->setTransform(link_pose * offset);
-      obj->computeAABB();
+      ROUND,
+      BOX,
+      CYLINDER,
+      OTHER
+    };
+    int owner = -1;
+    Kind kind = OTHER;
+    Geometry geom;
+    std::unique_ptr<fcl::CollisionObjectd> obj;
+    double radius = 0.0;       // round, cylinder: its radius; box: its bounding capsule's
+    double half_length = 0.0;  // round, cylinder: half length along z; box: along `axis`
+    int axis = 2;              // the bounding capsule's axis in the shape frame
+    Eigen::Vector3d box_half = Eigen::Vector3d::Zero();
+    double extent = 0.0;       // radius of a ball about the shape's origin that holds it
+    Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  // shape in its link frame
+    int anchor = -1;  // arm chain segment that carries it; -1: the arm root
+    Eigen::Isometry3d local = Eigen::Isometry3d::Identity();   // shape in the anchor frame
+    // Where it is: pose, bounding box, bounding capsule's centre and half axis (world).
+    Eigen::Isometry3d tf = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    Eigen::Vector3d c = Eigen::Vector3d::Zero(), u = Eigen::Vector3d::Zero();
+    mutable bool fcl_stale = true;
+
+    void place(const Eigen::Isometry3d& pose)
+    {
+      tf = pose;
+      c = tf.translation();
+      const Eigen::Matrix3d& r = tf.linear();
+      Eigen::Vector3d ext;
+      switch (kind)
+      {
+        case ROUND:
+          u = r.col(2) * half_length;
+          ext = u.cwiseAbs() + Eigen::Vector3d::Constant(radius);
+          break;
+        case CYLINDER:
+          u = r.col(2) * half_length;
+          for (int i = 0; i < 3; ++i)
+            ext[i] = std::abs(u[i]) + radius * std::sqrt(std::max(0.0, 1.0 - r(i, 2) * r(i, 2)));
+          break;
+        case BOX:
+          u = r.col(axis) * half_length;
+          ext = r.cwiseAbs() * box_half;
+          break;
+        case OTHER:
+        default:
+          obj->setTransform(tf);
+          obj->computeAABB();
+          fcl_stale = false;
+          lo = obj->getAABB().min_;
+          hi = obj->getAABB().max_;
+          return;
+      }
+      lo = c - ext;
+      hi = c + ext;
+      fcl_stale = true;
+    }
+    const fcl::CollisionObjectd* fclObject() const
+    {
+      if (fcl_stale)
+      {
+        obj->setTransform(tf);
+        obj->computeAABB();
+        fcl_stale = false;
+      }
+      return obj.get();
     }
   };
   using ElementPtr = std::unique_ptr<Element>;
+
+  /// A chain segment for forward kinematics: a joint (rotation about `axis` through
+  /// `origin`, or translation along it) followed by the fixed `tip`.
+  struct Segment
+  {
+    int type = 0;  // 0 fixed, 1 revolute, 2 prismatic (through KDL)
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ(), origin = Eigen::Vector3d::Zero();
+    Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d tip_from_origin = Eigen::Vector3d::Zero();  // tip.translation() - origin
+    double span = 0.0;  // largest distance of its frame's origin from the previous frame's [m]
+    const KDL::Segment* kdl = nullptr;
+  };
 
   struct Arm
   {
     std::string id;
     int robot = 0;
     std::shared_ptr<const ArmModel> model;
+    std::vector<Segment> segments;
     Eigen::Isometry3d root_in_base = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // root in the world
     std::vector<double> q;
@@ -148,12 +320,19 @@ struct CollisionWorld::Impl
     std::vector<ElementPtr> elements;
     std::vector<int> gripper_owners;
     ElementPtr held;
-    fcl::AABBd aabb;  // of all its elements (and the held object) where they are placed
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // all its elements
     std::string held_id;
     Shape held_shape;
     Eigen::Isometry3d held_in_tool = Eigen::Isometry3d::Identity();
     std::vector<std::pair<int, int>> self_pairs;              // element indices to test
     int tip_segment = -1;
+    /// Runs of elements carried by one segment, with their bounding box.
+    struct Group
+    {
+      std::size_t begin = 0, end = 0;
+      Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    };
+    std::vector<Group> groups;
   };
 
   struct Robot
@@ -163,7 +342,7 @@ struct CollisionWorld::Impl
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();
     std::map<std::string, double> joints;
     std::vector<ElementPtr> body;
-    fcl::AABBd body_aabb;
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
     std::vector<Eigen::Isometry3d> body_link_in_base;
     std::vector<int> arms;
   };
@@ -175,11 +354,15 @@ struct CollisionWorld::Impl
   std::map<std::string, Shape> object_shapes;
   std::shared_ptr<const octomap::OcTree> octree_src;
   ElementPtr octree;
+  std::vector<const Element*> statics;  // obstacles, objects, octree: rebuilt when they change
   std::map<std::string, int> owner_ids;
   std::vector<std::string> owner_names;
   std::unordered_set<std::uint64_t> acm;
   std::vector<std::uint8_t> acm_flat;  // acm as an owner x owner matrix, for the hot path
   std::size_t acm_n = 0;
+  mutable std::size_t checks = 0;
+  mutable std::vector<Eigen::Isometry3d> frames;  // scratch: segment frames
+
   void allowPair(int a, int b, bool on)
   {
     if (on)
@@ -200,9 +383,6 @@ struct CollisionWorld::Impl
     else
       acm_flat[static_cast<std::size_t>(a) * n + b] = acm_flat[static_cast<std::size_t>(b) * n + a] = on;
   }
-  mutable std::size_t checks = 0;
-  mutable std::vector<Eigen::Isometry3d> frames;  // scratch: segment frames
-
   int ownerId(const std::string& name)
   {
     auto [it, fresh] = owner_ids.emplace(name, static_cast<int>(owner_names.size()));
@@ -225,19 +405,52 @@ struct CollisionWorld::Impl
       return acm_flat[ua * acm_n + ub] != 0;
     return acm.count(key(a, b)) > 0;
   }
+  void rebuildStatics()
+  {
+    statics.clear();
+    for (const auto& [id, e] : obstacles)
+      statics.push_back(e.get());
+    for (const auto& [id, e] : objects)
+      statics.push_back(e.get());
+    if (octree)
+      statics.push_back(octree.get());
+  }
 
   ElementPtr makeElement(int owner, Geometry geom, const Eigen::Isometry3d& offset)
   {
     auto e = std::make_unique<Element>();
     if (const auto* c = dynamic_cast<const fcl::Capsuled*>(geom.get()))
     {
-      e->capsule_radius = c->radius;
+      e->kind = Element::ROUND;
+      e->radius = c->radius;
       e->half_length = 0.5 * c->lz;
+      e->extent = e->half_length + e->radius;
     }
     else if (const auto* s = dynamic_cast<const fcl::Sphered*>(geom.get()))
-      e->capsule_radius = s->radius;
+    {
+      e->kind = Element::ROUND;
+      e->radius = e->extent = s->radius;
+    }
     else if (const auto* b = dynamic_cast<const fcl::Boxd*>(geom.get()))
+    {
+      e->kind = Element::BOX;
       e->box_half = 0.5 * b->side;
+      e->box_half.maxCoeff(&e->axis);
+      e->half_length = e->box_half[e->axis];
+      double r2 = 0.0;
+      for (int i = 0; i < 3; ++i)
+        if (i != e->axis)
+          r2 += e->box_half[i] * e->box_half[i];
+      e->radius = std::sqrt(r2);
+      e->extent = e->box_half.norm();
+    }
+    else if (const auto* y = dynamic_cast<const fcl::Cylinderd*>(geom.get()))
+    {
+      e->kind = Element::CYLINDER;
+      e->radius = y->radius;
+      e->half_length = 0.5 * y->lz;
+      e->extent = std::hypot(e->radius, e->half_length);
+    }
     e->owner = owner;
     e->geom = std::move(geom);
     e->offset = offset;
@@ -248,25 +461,52 @@ struct CollisionWorld::Impl
   /// Places arm @p a's elements at @p q (and records whether that is its own q).
   void pose(Arm& a, const std::vector<double>& q) const
   {
-    const KDL::Chain& chain = a.model->chain();
-    frames.resize(chain.getNrOfSegments());
-    KDL::Frame f = KDL::Frame::Identity();
+    frames.resize(a.segments.size());
+    Eigen::Isometry3d f = a.base;
     std::size_t j = 0;
-    for (unsigned s = 0; s < chain.getNrOfSegments(); ++s)
+    for (std::size_t s = 0; s < a.segments.size(); ++s)
     {
-      const KDL::Segment& seg = chain.getSegment(s);
-      f = f * seg.pose(seg.getJoint().getType() != KDL::Joint::None ? q[j++] : 0.0);
-      frames[s] = a.base * toEigen(f);
+      const Segment& seg = a.segments[s];
+      if (seg.type == 1)
+      {
+        // Rotation about the axis through `origin` (Rodrigues), then the fixed tip.
+        double sn, cs;
+        sincos(q[j++], &sn, &cs);
+        const Eigen::Vector3d& k = seg.axis;
+        Eigen::Matrix3d rj;
+        const double v = 1.0 - cs;
+        rj << cs + k.x() * k.x() * v, k.x() * k.y() * v - k.z() * sn, k.x() * k.z() * v + k.y() * sn,
+            k.y() * k.x() * v + k.z() * sn, cs + k.y() * k.y() * v, k.y() * k.z() * v - k.x() * sn,
+            k.z() * k.x() * v - k.y() * sn, k.z() * k.y() * v + k.x() * sn, cs + k.z() * k.z() * v;
+        f.translation() += f.linear() * (seg.origin + rj * seg.tip_from_origin);
+        f.linear() = f.linear() * (rj * seg.tip.linear());
+      }
+      else if (seg.type == 2)
+        f = f * toEigen(seg.kdl->pose(q[j++]));
+      else
+        f = f * seg.tip;
+      frames[s] = f;
     }
-    for (auto& e : a.elements)
-      e->place((e->anchor < 0 ? a.base : frames[e->anchor]) * e->anchor_to_link);
+    bool first = true;
+    for (auto& g : a.groups)
+    {
+      for (std::size_t k = g.begin; k < g.end; ++k)
+      {
+        Element& e = *a.elements[k];
+        e.place((e.anchor < 0 ? a.base : frames[e.anchor]) * e.local);
+        g.lo = k == g.begin ? e.lo : g.lo.cwiseMin(e.lo);
+        g.hi = k == g.begin ? e.hi : g.hi.cwiseMax(e.hi);
+      }
+      a.lo = first ? g.lo : a.lo.cwiseMin(g.lo);
+      a.hi = first ? g.hi : a.hi.cwiseMax(g.hi);
+      first = false;
+    }
     if (a.held)
+    {
       a.held->place(frames[a.tip_segment] * a.held_in_tool);
-    a.aabb = a.elements.empty() ? fcl::AABBd() : a.elements.front()->obj->getAABB();
-    for (const auto& e : a.elements)
-      a.aabb += e->obj->getAABB();
-    if (a.held)
-      a.aabb += a.held->obj->getAABB();
+      a.lo = first ? a.held->lo : a.lo.cwiseMin(a.held->lo);
+      a.hi = first ? a.held->hi : a.hi.cwiseMax(a.held->hi);
+    }
     a.posed_at_q = (&q == &a.q);
   }
 
@@ -278,202 +518,149 @@ struct CollisionWorld::Impl
         pose(const_cast<Arm&>(arms[i]), arms[i].q);
   }
 
-  /// Distance between the axis segments of two capsules (or spheres).
-  static double segmentDistance(const Element& x, const Element& y)
+  /// A lower bound on the distance between two elements (negative: they overlap), and
+  /// whether it is exact. Round-round, round-box and sphere-cylinder are exact; the
+  /// rest use bounding capsules (0 when nothing is known, for the octree).
+  static double bound(const Element& x, const Element& y, bool& exact)
   {
-    const auto& tx = x.obj->getTransform();
-    const auto& ty = y.obj->getTransform();
-    const Eigen::Vector3d p1 = tx.translation(), d1 = tx.linear().col(2) * x.half_length;
-    const Eigen::Vector3d p2 = ty.translation(), d2 = ty.linear().col(2) * y.half_length;
-    // Closest points of segments p1 + s d1 and p2 + t d2, s, t in [-1, 1].
-    const Eigen::Vector3d r = p1 - p2;
-    const double a = d1.dot(d1), e = d2.dot(d2), f = d2.dot(r);
-    double s = 0.0, t = 0.0;
-    if (a <= 1e-12 && e <= 1e-12)
-      return r.norm();
-    if (a <= 1e-12)
-      t = std::clamp(f / e, -1.0, 1.0);
-    else
+    using K = Element::Kind;
+    exact = false;
+    if (x.kind == K::OTHER || y.kind == K::OTHER)
+      return 0.0;
+    if (x.kind == K::BOX && y.kind != K::BOX)
+      return bound(y, x, exact);
+    if (y.kind == K::BOX)
     {
-      const double c = d1.dot(r);
-      if (e <= 1e-12)
-        s = std::clamp(-c / a, -1.0, 1.0);
-      else
-      {
-        const double b = d1.dot(d2), den = a * e - b * b;
-        s = den > 1e-12 ? std::clamp((b * f - c * e) / den, -1.0, 1.0) : 0.0;
-        t = (b * s + f) / e;
-        if (t < -1.0)
-        {
-          t = -1.0;
-          s = std::clamp((-b - c) / a, -1.0, 1.0);
-        }
-        else if (t > 1.0)
-        {
-          t = 1.0;
-          s = std::clamp((b - c) / a, -1.0, 1.0);
-        }
-      }
+      // x's segment (exact when x is round) against the box.
+      exact = x.kind == K::ROUND;
+      return segmentBoxDistance(x.c, x.u, y.tf, y.box_half) - x.radius;
     }
-    return (r + s * d1 - t * d2).norm();
+    if (x.kind == K::CYLINDER && y.kind == K::ROUND)
+      return bound(y, x, exact);
+    if (x.kind == K::ROUND && y.kind == K::CYLINDER && x.half_length <= 0.0)
+    {
+      // A sphere and a cylinder: the centre's distance to the solid cylinder.
+      exact = true;
+      const Eigen::Vector3d p = y.tf.linear().transpose() * (x.c - y.c);
+      const double radial = std::hypot(p.x(), p.y()) - y.radius, axial = std::abs(p.z()) - y.half_length;
+      const double out = std::hypot(std::max(radial, 0.0), std::max(axial, 0.0));
+      return (out > 0.0 ? out : std::max(radial, axial)) - x.radius;
+    }
+    exact = x.kind == K::ROUND && y.kind == K::ROUND;
+    return segmentDistance(x.c, x.u, y.c, y.u) - x.radius - y.radius;
   }
 
-  /// Distance from a capsule's (or sphere's) axis segment to a box. The distance from a
-  /// point moving along a line to a convex set is convex in the line parameter, so a
-  /// golden-section search finds its least value.
-  static double segmentBoxDistance(const Element& cap, const Element& box)
+  static bool fclCollide(const Element& x, const Element& y)
   {
-    const auto& tc = cap.obj->getTransform();
-    const auto& tb = box.obj->getTransform();
-    const Eigen::Matrix3d rt = tb.linear().transpose();
-    const Eigen::Vector3d c = rt * (tc.translation() - tb.translation());
-    const Eigen::Vector3d d = rt * (tc.linear().col(2) * cap.half_length);
-    const Eigen::Vector3d& h = box.box_half;
-    auto dist = [&](double s) {
-      const Eigen::Vector3d p = c + s * d;
-      return (p.cwiseAbs() - h).cwiseMax(0.0).norm();
-    };
-    if (cap.half_length <= 0.0)
-      return dist(0.0);
-    double lo = -1.0, hi = 1.0;
-    constexpr double G = 0.6180339887498949;
-    double a = hi - G * (hi - lo), b = lo + G * (hi - lo), fa = dist(a), fb = dist(b);
-    for (int k = 0; k < 40 && hi - lo > 1e-9; ++k)
-    {
-      if (fa < fb)
-      {
-        hi = b;
-        b = a;
-        fb = fa;
-        a = hi - G * (hi - lo);
-        fa = dist(a);
-      }
-      else
-      {
-        lo = a;
-        a = b;
-        fa = fb;
-        b = lo + G * (hi - lo);
-        fb = dist(b);
-      }
-    }
-    return std::min({fa, fb, dist(-1.0), dist(1.0)});
+    fcl::CollisionRequestd req;
+    fcl::CollisionResultd res;
+    return fcl::collide(x.fclObject(), y.fclObject(), req, res) > 0;
   }
 
-  bool collide(const Element& x, const Element& y, std::vector<std::pair<std::string, std::string>>* out) const
+  /// True when two elements (bounding boxes already known to meet) touch.
+  bool collide(const Element& x, const Element& y) const
   {
-    if (!x.obj->getAABB().overlap(y.obj->getAABB()) || isAllowed(x.owner, y.owner))
-      return false;
     ++checks;
-    if (x.capsule_radius >= 0.0 && y.capsule_radius >= 0.0)
-    {
-      if (segmentDistance(x, y) >= x.capsule_radius + y.capsule_radius)
-        return false;
-    }
-    else if (x.capsule_radius >= 0.0 && y.box_half.x() >= 0.0)
-    {
-      if (segmentBoxDistance(x, y) >= x.capsule_radius)
-        return false;
-    }
-    else if (y.capsule_radius >= 0.0 && x.box_half.x() >= 0.0)
-    {
-      if (segmentBoxDistance(y, x) >= y.capsule_radius)
-        return false;
-    }
-    else
-    {
-      fcl::CollisionRequestd req;
-      fcl::CollisionResultd res;
-      if (fcl::collide(x.obj.get(), y.obj.get(), req, res) == 0)
-        return false;
-    }
-    if (out)
-      out->emplace_back(owner_names[x.owner], owner_names[y.owner]);
-    return true;
+    bool exact;
+    const double v = bound(x, y, exact);
+    if (exact)
+      return v < 0.0;
+    return v <= 0.0 && fclCollide(x, y);
   }
 
+  /// Exact distance between two elements, when it is below @p best; else @p best.
   double distance(const Element& x, const Element& y, double best) const
   {
-    if (isAllowed(x.owner, y.owner))
-      return best;
-    if (x.obj->getAABB().distance(y.obj->getAABB()) >= best)
+    if (isAllowed(x.owner, y.owner) || boxDistance2(x.lo, x.hi, y.lo, y.hi) >= best * best)
       return best;
     ++checks;
+    bool exact;
+    const double v = bound(x, y, exact);
+    if (exact)
+      return std::min(best, std::max(0.0, v));
+    if (v >= best)
+      return best;
     fcl::DistanceRequestd req;
     fcl::DistanceResultd res;
-    fcl::distance(x.obj.get(), y.obj.get(), req, res);
+    fcl::distance(x.fclObject(), y.fclObject(), req, res);
     return std::min(best, std::max(0.0, res.min_distance));
   }
 
   /// Calls @p visit(element) for everything but arm @p a's own elements whose group's
-  /// bounding box meets @p probe (a robot's body, an arm, each obstacle and object).
+  /// bounding box lies within @p reach of [lo, hi] (a robot's body, an arm; the
+  /// obstacles, objects and octree are visited each). Stops when visit returns true.
   template <class F>
-  bool forEachOther(int a, const fcl::AABBd& probe, F&& visit) const
+  bool forEachOther(int a, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const double& reach, F&& visit) const
   {
-    for (const auto& [id, e] : obstacles)
+    for (const Element* e : statics)
       if (visit(*e))
         return true;
-    for (const auto& [id, e] : objects)
-      if (visit(*e))
-        return true;
-    if (octree && visit(*octree))
-      return true;
     for (const auto& r : robots)
-      if (probe.overlap(r.body_aabb))
+      if (!r.body.empty() && boxDistance2(lo, hi, r.lo, r.hi) <= reach * reach)
         for (const auto& e : r.body)
           if (visit(*e))
             return true;
     for (std::size_t i = 0; i < arms.size(); ++i)
     {
-      if (static_cast<int>(i) == a || !probe.overlap(arms[i].aabb))
+      if (static_cast<int>(i) == a || boxDistance2(lo, hi, arms[i].lo, arms[i].hi) > reach * reach)
         continue;
-      for (const auto& e : arms[i].elements)
-        if (visit(*e))
-          return true;
+      for (const auto& g : arms[i].groups)
+        if (boxDistance2(lo, hi, g.lo, g.hi) <= reach * reach)
+          for (std::size_t k = g.begin; k < g.end; ++k)
+            if (visit(*arms[i].elements[k]))
+              return true;
       if (arms[i].held && visit(*arms[i].held))
         return true;
     }
     return false;
   }
-  /// An unbounded box, for visiting everything.
-  static fcl::AABBd everywhere()
-  {
-    const double big = 1e9;
-    return fcl::AABBd(fcl::Vector3d(-big, -big, -big), fcl::Vector3d(big, big, big));
-  }
 
-  /// Arm @p a (already posed) against the rest and itself.
-  bool check(int a, std::vector<std::pair<std::string, std::string>>* out) const
+  /// Arm @p a (already posed) against the rest and itself: -1 when something it may not
+  /// touch overlaps it, else a lower bound on its clearance from all that, at most
+  /// @p cap [m] (0: a plain yes/no test). With @p out, every contact is listed.
+  double sweep(int a, double cap, std::vector<std::pair<std::string, std::string>>* out) const
   {
     const Arm& arm = arms[a];
+    double best = cap;
     bool hit = false;
-    auto own = [&](const Element& x) {
-      return forEachOther(a, x.obj->getAABB(), [&](const Element& y) {
-        hit |= collide(x, y, out);
-        return hit && !out;
-      });
-    };
-    for (const auto& e : arm.elements)
-      if (own(*e))
-        return true;
-    if (arm.held && own(*arm.held))
-      return true;
-    for (const auto& [i, j] : arm.self_pairs)
-      if (collide(*arm.elements[i], *arm.elements[j], out))
+    // true: stop (a contact found and not listing them all).
+    auto pair = [&](const Element& x, const Element& y) {
+      if (boxDistance2(x.lo, x.hi, y.lo, y.hi) > best * best || isAllowed(x.owner, y.owner))
+        return false;
+      ++checks;
+      bool exact;
+      const double v = bound(x, y, exact);
+      if (exact ? v < 0.0 : v <= 0.0)
       {
-        hit = true;
-        if (!out)
-          return true;
-      }
-    if (arm.held)
-      for (const auto& e : arm.elements)
-        if (collide(*arm.held, *e, out))
+        if (exact || fclCollide(x, y))
         {
           hit = true;
           if (!out)
             return true;
+          out->emplace_back(owner_names[x.owner], owner_names[y.owner]);
         }
-    return hit;
+        best = 0.0;  // free, but too close to tell how far
+        return false;
+      }
+      best = std::min(best, v);
+      return false;
+    };
+    auto own = [&](const Element& x) {
+      return forEachOther(a, x.lo, x.hi, best, [&](const Element& y) { return pair(x, y); });
+    };
+    for (const auto& e : arm.elements)
+      if (own(*e))
+        return -1.0;
+    if (arm.held && own(*arm.held))
+      return -1.0;
+    for (const auto& [i, j] : arm.self_pairs)
+      if (pair(*arm.elements[i], *arm.elements[j]))
+        return -1.0;
+    if (arm.held)
+      for (const auto& e : arm.elements)
+        if (pair(*arm.held, *e))
+          return -1.0;
+    return hit ? -1.0 : best;
   }
 };
 
@@ -519,6 +706,40 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
     a.base = base_pose * a.root_in_base;
     a.q.assign(a.model->dof(), 0.0);
     a.tip_segment = static_cast<int>(a.model->chain().getNrOfSegments()) - 1;
+    const KDL::Chain& chain = a.model->chain();
+    std::size_t j = 0;
+    for (unsigned s = 0; s < chain.getNrOfSegments(); ++s)
+    {
+      const KDL::Segment& ks = chain.getSegment(s);
+      const KDL::Joint& kj = ks.getJoint();
+      Impl::Segment seg;
+      seg.kdl = &ks;
+      seg.tip = toEigen(ks.getFrameToTip());
+      seg.axis = Eigen::Vector3d(kj.JointAxis().x(), kj.JointAxis().y(), kj.JointAxis().z());
+      seg.origin = Eigen::Vector3d(kj.JointOrigin().x(), kj.JointOrigin().y(), kj.JointOrigin().z());
+      seg.tip_from_origin = seg.tip.translation() - seg.origin;
+      switch (kj.getType())
+      {
+        case KDL::Joint::None: seg.type = 0; break;
+        case KDL::Joint::RotAxis:
+        case KDL::Joint::RotX:
+        case KDL::Joint::RotY:
+        case KDL::Joint::RotZ: seg.type = 1; break;
+        default: seg.type = 2; break;
+      }
+      // How far this segment's frame origin can be from the previous one's.
+      if (seg.type == 1)
+        seg.span = seg.origin.norm() + (seg.tip.translation() - seg.origin).norm();
+      else if (seg.type == 2)
+      {
+        const auto& l = a.model->limits()[j];
+        seg.span = seg.origin.norm() + seg.tip.translation().norm() + std::max(std::abs(l.lower), std::abs(l.upper));
+      }
+      else
+        seg.span = seg.tip.translation().norm();
+      j += seg.type != 0;
+      a.segments.push_back(seg);
+    }
     w.arms.push_back(std::move(a));
     robot.arms.push_back(first_arm + static_cast<int>(k));
   }
@@ -547,8 +768,9 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
       for (const auto& s : shapes)
       {
         auto e = w.makeElement(owner, s.geom, s.offset);
-        e->place(base_pose * in_base);
-        robot.body_aabb = robot.body.empty() ? e->obj->getAABB() : robot.body_aabb + e->obj->getAABB();
+        e->place(base_pose * in_base * s.offset);
+        robot.lo = robot.body.empty() ? e->lo : robot.lo.cwiseMin(e->lo);
+        robot.hi = robot.body.empty() ? e->hi : robot.hi.cwiseMax(e->hi);
         robot.body.push_back(std::move(e));
         robot.body_link_in_base.push_back(in_base);
       }
@@ -561,7 +783,7 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
     {
       auto e = w.makeElement(owner, s.geom, s.offset);
       e->anchor = anchor;
-      e->anchor_to_link = carrier_to_link;
+      e->local = carrier_to_link * s.offset;
       a.elements.push_back(std::move(e));
     }
     // Links beyond the last joint are the gripper.
@@ -575,10 +797,19 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
         a.gripper_owners.push_back(owner);
   }
 
-  // An arm without gripper links holds objects with its last link.
   for (int ai : robot.arms)
   {
     Impl::Arm& a = w.arms[ai];
+    // Elements in chain order, grouped by the segment that carries them.
+    std::stable_sort(a.elements.begin(), a.elements.end(),
+                     [](const Impl::ElementPtr& x, const Impl::ElementPtr& y) { return x->anchor < y->anchor; });
+    a.groups.clear();
+    for (std::size_t e = 0; e < a.elements.size(); ++e)
+      if (a.groups.empty() || a.elements[a.groups.back().begin]->anchor != a.elements[e]->anchor)
+        a.groups.push_back({e, e + 1});
+      else
+        a.groups.back().end = e + 1;
+    // An arm without gripper links holds objects with its last link.
     if (!a.gripper_owners.empty())
       continue;
     int last_joint = -1;
@@ -633,11 +864,9 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
         if (all[x]->owner == all[y]->owner || w.isAllowed(all[x]->owner, all[y]->owner))
           continue;
         const auto k = Impl::key(all[x]->owner, all[y]->owner);
-        if (seen.count(k) || !all[x]->obj->getAABB().overlap(all[y]->obj->getAABB()))
+        if (seen.count(k) || boxDistance2(all[x]->lo, all[x]->hi, all[y]->lo, all[y]->hi) > 0.0)
           continue;
-        fcl::CollisionRequestd req;
-        fcl::CollisionResultd res;
-        if (fcl::collide(all[x]->obj.get(), all[y]->obj.get(), req, res))
+        if (w.collide(*all[x], *all[y]))
         {
           seen.insert(k);
           ++hits[k];
@@ -703,8 +932,10 @@ void CollisionWorld::setBasePose(int r, const Eigen::Isometry3d& base_pose)
   robot.base = base_pose;
   for (std::size_t i = 0; i < robot.body.size(); ++i)
   {
-    robot.body[i]->place(base_pose * robot.body_link_in_base[i]);
-    robot.body_aabb = i == 0 ? robot.body[i]->obj->getAABB() : robot.body_aabb + robot.body[i]->obj->getAABB();
+    Impl::Element& e = *robot.body[i];
+    e.place(base_pose * robot.body_link_in_base[i] * e.offset);
+    robot.lo = i == 0 ? e.lo : robot.lo.cwiseMin(e.lo);
+    robot.hi = i == 0 ? e.hi : robot.hi.cwiseMax(e.hi);
   }
   for (int ai : robot.arms)
   {
@@ -740,16 +971,20 @@ void CollisionWorld::addObstacle(const Obstacle& o)
   auto e = impl_->makeElement(impl_->ownerId("obstacle/" + o.id), makeGeometry(o.shape), Eigen::Isometry3d::Identity());
   e->place(o.pose);
   impl_->obstacles[o.id] = std::move(e);
+  impl_->rebuildStatics();
 }
 
 bool CollisionWorld::removeObstacle(const std::string& id)
 {
-  return impl_->obstacles.erase(id) > 0;
+  const bool removed = impl_->obstacles.erase(id) > 0;
+  impl_->rebuildStatics();
+  return removed;
 }
 
 void CollisionWorld::clearObstacles()
 {
   impl_->obstacles.clear();
+  impl_->rebuildStatics();
 }
 
 void CollisionWorld::addObject(const Obstacle& o)
@@ -758,12 +993,15 @@ void CollisionWorld::addObject(const Obstacle& o)
   e->place(o.pose);
   impl_->objects[o.id] = std::move(e);
   impl_->object_shapes[o.id] = o.shape;
+  impl_->rebuildStatics();
 }
 
 bool CollisionWorld::removeObject(const std::string& id)
 {
   impl_->object_shapes.erase(id);
-  return impl_->objects.erase(id) > 0;
+  const bool removed = impl_->objects.erase(id) > 0;
+  impl_->rebuildStatics();
+  return removed;
 }
 
 void CollisionWorld::setOctree(std::shared_ptr<const octomap::OcTree> tree)
@@ -772,12 +1010,14 @@ void CollisionWorld::setOctree(std::shared_ptr<const octomap::OcTree> tree)
   if (!tree)
   {
     impl_->octree.reset();
+    impl_->rebuildStatics();
     return;
   }
   auto e = impl_->makeElement(impl_->ownerId("octree"), std::make_shared<fcl::OcTreed>(tree),
                               Eigen::Isometry3d::Identity());
   e->place(Eigen::Isometry3d::Identity());
   impl_->octree = std::move(e);
+  impl_->rebuildStatics();
 }
 
 void CollisionWorld::attach(int a, const std::string& id, const Shape& shape, const Eigen::Isometry3d& object_in_tool)
@@ -876,10 +1116,15 @@ std::vector<std::string> CollisionWorld::gripperOwners(int a) const
 
 bool CollisionWorld::inCollision(int a, const std::vector<double>& q) const
 {
+  return clearanceBound(a, q, 0.0) < 0.0;
+}
+
+double CollisionWorld::clearanceBound(int a, const std::vector<double>& q, double cap) const
+{
   Impl& w = *impl_;
   w.poseOthers(a);
   w.pose(w.arms.at(a), q);
-  return w.check(a, nullptr);
+  return w.sweep(a, std::max(0.0, cap), nullptr);
 }
 
 bool CollisionWorld::inCollision() const
@@ -896,7 +1141,7 @@ std::vector<std::pair<std::string, std::string>> CollisionWorld::contacts(int a,
   w.poseOthers(a);
   w.pose(w.arms.at(a), q);
   std::vector<std::pair<std::string, std::string>> out;
-  w.check(a, &out);
+  w.sweep(a, 0.0, &out);
   return out;
 }
 
@@ -908,7 +1153,7 @@ double CollisionWorld::clearance(int a, const std::vector<double>& q) const
   w.pose(arm, q);
   double best = std::numeric_limits<double>::infinity();
   auto own = [&](const Impl::Element& x) {
-    w.forEachOther(a, Impl::everywhere(), [&](const Impl::Element& y) {
+    w.forEachOther(a, x.lo, x.hi, best, [&](const Impl::Element& y) {
       best = w.distance(x, y, best);
       return best <= 0.0;
     });
@@ -916,10 +1161,47 @@ double CollisionWorld::clearance(int a, const std::vector<double>& q) const
   for (const auto& e : arm.elements)
     own(*e);
   if (arm.held)
+  {
     own(*arm.held);
+    for (const auto& e : arm.elements)
+      best = w.distance(*arm.held, *e, best);
+  }
   for (const auto& [i, j] : arm.self_pairs)
     best = w.distance(*arm.elements[i], *arm.elements[j], best);
   return best;
+}
+
+std::vector<double> CollisionWorld::sweepRadii(int a) const
+{
+  const Impl::Arm& arm = impl_->arms.at(a);
+  const std::size_t n_seg = arm.segments.size();
+  // reach[s]: from the origin of segment s's frame to the farthest point of the shapes
+  // that segment s and those after it carry. Along the chain, the distances between a
+  // joint's axis point and the next frame's origin are fixed, whatever q is.
+  std::vector<double> carried(n_seg, 0.0);
+  for (const auto& e : arm.elements)
+    if (e->anchor >= 0)
+      carried[e->anchor] = std::max(carried[e->anchor], e->local.translation().norm() + e->extent);
+  if (arm.held)
+    carried[arm.tip_segment] =
+        std::max(carried[arm.tip_segment], arm.held_in_tool.translation().norm() + arm.held->extent);
+  std::vector<double> reach(n_seg, 0.0);  // from frame s's origin
+  for (std::size_t k = n_seg; k-- > 0;)
+  {
+    reach[k] = carried[k];
+    if (k + 1 < n_seg)
+      reach[k] = std::max(reach[k], arm.segments[k + 1].span + reach[k + 1]);
+  }
+  std::vector<double> radii;
+  for (std::size_t s = 0; s < n_seg; ++s)
+  {
+    const Impl::Segment& seg = arm.segments[s];
+    if (seg.type == 1)
+      radii.push_back((seg.tip.translation() - seg.origin).norm() + reach[s]);  // lever about the axis point
+    else if (seg.type == 2)
+      radii.push_back(1.0);  // a prismatic joint moves everything beyond it by as much
+  }
+  return radii;
 }
 
 std::vector<std::string> CollisionWorld::shapeContacts(const Shape& shape, const Eigen::Isometry3d& pose,
@@ -938,15 +1220,15 @@ std::vector<std::string> CollisionWorld::shapeContacts(const Shape& shape, const
       if (a.held)
         arm_owners.push_back(a.held->owner);
     }
-  std::vector<std::pair<std::string, std::string>> hits;
-  w.forEachOther(-1, probe->obj->getAABB(), [&](const Impl::Element& y) {
-    if (std::find(arm_owners.begin(), arm_owners.end(), y.owner) == arm_owners.end())
-      w.collide(*probe, y, &hits);
+  std::vector<std::string> out;
+  const double touch = 0.0;
+  w.forEachOther(-1, probe->lo, probe->hi, touch, [&](const Impl::Element& y) {
+    if (std::find(arm_owners.begin(), arm_owners.end(), y.owner) == arm_owners.end() &&
+        boxDistance2(probe->lo, probe->hi, y.lo, y.hi) <= 0.0 && !w.isAllowed(probe->owner, y.owner) &&
+        w.collide(*probe, y))
+      out.push_back(w.owner_names[y.owner]);
     return false;
   });
-  std::vector<std::string> out;
-  for (const auto& [x, y] : hits)
-    out.push_back(y);
   return out;
 }
 
@@ -954,12 +1236,12 @@ double CollisionWorld::pointClearance(const Eigen::Vector3d& p) const
 {
   Impl& w = *impl_;
   w.poseOthers(-1);
-  auto probe = w.makeElement(w.ownerId("probe"), std::make_shared<fcl::Sphered>(1e-4), Eigen::Isometry3d::Identity());
+  auto probe = w.makeElement(w.ownerId("probe"), std::make_shared<fcl::Sphered>(0.0), Eigen::Isometry3d::Identity());
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.translation() = p;
   probe->place(t);
   double best = std::numeric_limits<double>::infinity();
-  w.forEachOther(-1, Impl::everywhere(), [&](const Impl::Element& y) {
+  w.forEachOther(-1, probe->lo, probe->hi, best, [&](const Impl::Element& y) {
     best = w.distance(*probe, y, best);
     return best <= 0.0;
   });

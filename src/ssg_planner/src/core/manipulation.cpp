@@ -273,34 +273,35 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     t_motion += ms(tm, Clock::now());
     return r.ok();
   };
+  // The tool poses that hold the object at object_pose with the tool at tool_in_object,
+  // the object upright or upside down.
+  auto bothWays = [](const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool_in_object) {
+    Eigen::Isometry3d flipped = object_pose;
+    flipped.linear() = flipped.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    return std::vector<Eigen::Isometry3d>{object_pose * tool_in_object, flipped * tool_in_object};
+  };
   // IK for arm a holding the object at object_pose with its tool at tool_in_object
   // (or with the object upside down).
   auto solveTool = [&](std::size_t a, const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool_in_object,
                        std::vector<double>& q) {
     const auto tm = Clock::now();
     const ArmPlanner p(cw, collision_arm_[a]);
-    const IkOptions ik = ikOptions(a);
-    bool found = false;
-    for (int flip = 0; flip < 2 && !found; ++flip)
-    {
-      Eigen::Isometry3d op = object_pose;
-      if (flip)
-        op.linear() = op.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-      found = p.ik(op * tool_in_object, cw.configuration(collision_arm_[a]), ik, q);
-    }
+    const bool found = p.ik(bothWays(object_pose, tool_in_object), cw.configuration(collision_arm_[a]), ikOptions(a), q);
     t_motion += ms(tm, Clock::now());
     t_ik += ms(tm, Clock::now());
     return found;
   };
 
-  // What the held object touches when arm a is at q (the table it stands on).
-  auto supports = [&](std::size_t a, const std::vector<double>& at) {
+  // What the object at `pose` touches, or nearly (5 mm), the arms aside: the table it
+  // stands on.
+  auto supports = [&](const Eigen::Isometry3d& pose) {
+    Shape grown = body->shape;
+    for (double& d : grown.dimensions)
+      d += 0.005;
     std::vector<std::string> out;
-    for (const auto& [x, y] : cw.contacts(collision_arm_[a], at))
-      if (x == owner && y != owner)
-        out.push_back(y);
-      else if (y == owner && x != owner)
-        out.push_back(x);
+    for (const auto& hit : cw.shapeContacts(grown, pose, false))
+      if (hit != owner)
+        out.push_back(hit);
     return out;
   };
   auto allowSupports = [&](const std::vector<std::string>& sup, bool on) {
@@ -309,18 +310,14 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
         cw.allow(owner, o, on);
   };
   // The arm's configuration with its tool `lift` higher (world z), near `from`.
-  constexpr double LIFT = 0.05;
+  constexpr double LIFT = 0.10;
   auto above = [&](std::size_t a, const std::vector<double>& from, std::vector<double>& q_up) {
     Eigen::Isometry3d t = cw.toolPose(collision_arm_[a], from);
     t.translation().z() += LIFT;
     IkOptions ik = ikOptions(a);
     ik.free_roll = false;
     ik.collision_free = false;  // checked by the motion planner
-    const auto tm = Clock::now();
-    const bool ok = ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_up);
-    t_motion += ms(tm, Clock::now());
-    t_ik += ms(tm, Clock::now());
-    return ok;
+    return ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_up);
   };
 
   // Stage 2: the primitive tasks (Algorithm 2, lines 6-7).
@@ -338,12 +335,16 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   tp.events.push_back({GraspEvent::GRASP, static_cast<int>(first), time});
   // Lift it off its support first.
   {
-    const auto sup = supports(first, q);
+    const auto sup = supports(start_pose);
     std::vector<double> q_up;
     if (!sup.empty() && !planar(first))
     {
       allowSupports(sup, true);
-      if (!above(first, q, q_up) || !move(first, q_up, r))
+      const auto tm = Clock::now();
+      const bool up = above(first, q, q_up);
+      t_motion += ms(tm, Clock::now());
+      t_ik += ms(tm, Clock::now());
+      if (!up || !move(first, q_up, r))
         return finish(TaskCode::NO_IK_SOLUTION, world_.arms()[first].id + " cannot lift " + object);
       addLeg(first, Leg::TRANSFER, "lift", r, grasp_first);
       allowSupports(sup, false);
@@ -458,43 +459,27 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   }
   else
   {
+    // The arm at the goal with the object resting on its support, and just above it,
+    // clear of the support.
     const std::vector<double> here = cw.configuration(cl);
-    bool found = false;
-    std::vector<std::string> sup;
+    const std::vector<std::string> sup = supports(goal);
+    const ArmPlanner p(cw, cl);
     std::vector<double> q_up;
-    for (int attempt = 0; attempt < 3 && !found; ++attempt)
-    {
-      std::vector<double> q_place;
-      // Without the support: the held object rests on it at the goal.
-      cw.setConfiguration(cl, here);
-      IkOptions probe = ikOptions(last);
-      probe.collision_free = false;
-      probe.seed = opt.motion.seed + 101 * static_cast<std::uint64_t>(attempt);
-      probe.restarts = 60;
-      const ArmPlanner p(cw, cl);
-      for (int flip = 0; flip < 2 && !found; ++flip)
-      {
-        Eigen::Isometry3d op = goal;
-        if (flip)
-          op.linear() = op.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-        const auto tm = Clock::now();
-        const bool solved = p.ik(op * holding.inverse(), here, probe, q_place);
-        t_motion += ms(tm, Clock::now());
-        t_ik += ms(tm, Clock::now());
-        if (!solved)
-          continue;
-        sup = supports(last, q_place);
-        allowSupports(sup, true);
-        const bool free_here = !cw.inCollision(cl, q_place);
-        const bool up_ok = free_here && above(last, q_place, q_up);
-        allowSupports(sup, false);
-        if (up_ok && !cw.inCollision(cl, q_up))
-        {
-          q = q_place;
-          found = true;
-        }
-      }
-    }
+    IkOptions ik = ikOptions(last);
+    ik.restarts = 60;
+    allowSupports(sup, true);
+    const auto tm = Clock::now();
+    const bool found = p.ik(bothWays(goal, holding.inverse()), here, ik, q, [&](const std::vector<double>& q_place) {
+      if (!above(last, q_place, q_up))
+        return false;
+      allowSupports(sup, false);
+      const bool free_up = !cw.inCollision(cl, q_up);
+      allowSupports(sup, true);
+      return free_up;
+    });
+    allowSupports(sup, false);
+    t_motion += ms(tm, Clock::now());
+    t_ik += ms(tm, Clock::now());
     if (!found)
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
                                                   " at the goal");

@@ -2,6 +2,7 @@
 #include "ssg_core/arm_planner.h"
 
 #include <kdl/chainiksolverpos_lma.hpp>
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -74,12 +75,131 @@ std::string vec(const std::vector<double>& q)
   return s + "]";
 }
 
+/// Clearance of a configuration, as CollisionWorld::clearanceBound: -1 in collision, else
+/// a lower bound capped at the second argument [m].
+using ClearanceFn = std::function<double(const std::vector<double>&, double)>;
+
+/// Motion checks with a certificate. A straight joint-space move by dq moves no point of
+/// the bodies by more than sum_j radii_j |dq_j| (CollisionWorld::sweepRadii), so a state
+/// with clearance c clears the stretch of the move within c / that sum of it. Where the
+/// clearance is too small to be worth it, states are checked every `resolution` rad of
+/// joint motion, as OMPL's discrete validator does; the move is walked from both ends.
+class SweptMotionValidator : public ob::MotionValidator
+{
+public:
+  SweptMotionValidator(const ob::SpaceInformationPtr& si, ClearanceFn clearance, std::vector<double> radii,
+                       double resolution, double cap)
+    : ob::MotionValidator(si)
+    , clearance_(std::move(clearance))
+    , radii_(std::move(radii))
+    , resolution_(resolution)
+    , cap_(cap)
+    , a_(radii_.size())
+    , b_(radii_.size())
+    , q_(radii_.size())
+  {
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override
+  {
+    double sweep, floor;
+    if (!setup(s1, s2, sweep, floor))
+      return count(clearance_(b_, 0.0) >= 0.0);
+    double lo = 0.0, hi = 1.0;
+    double c_hi = clearance_(b_, std::min(cap_, sweep));
+    if (c_hi < 0.0)
+      return count(false);
+    double c_lo = clearance_(a_, std::min(cap_, sweep));
+    if (c_lo < 0.0)
+      return count(false);
+    while (true)
+    {
+      const double step_lo = std::max(c_lo / sweep, floor), step_hi = std::max(c_hi / sweep, floor);
+      if (lo + step_lo >= hi - step_hi)
+        return count(true);
+      lo += step_lo;
+      hi -= step_hi;
+      const double gap = std::min(cap_, (hi - lo) * sweep);
+      if ((c_lo = clearance_(at(lo), gap)) < 0.0 || (c_hi = clearance_(at(hi), gap)) < 0.0)
+        return count(false);
+    }
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override
+  {
+    double sweep, floor;
+    bool ok = true;
+    double t = 0.0;
+    if (!setup(s1, s2, sweep, floor))
+      ok = clearance_(b_, 0.0) >= 0.0;
+    else
+    {
+      double c = clearance_(a_, std::min(cap_, sweep));
+      while (ok && t < 1.0)
+      {
+        const double next = std::min(1.0, t + std::max(std::max(c, 0.0) / sweep, floor));
+        c = clearance_(next >= 1.0 ? b_ : at(next), std::min(cap_, (1.0 - next) * sweep));
+        if (c < 0.0)
+          ok = false;
+        else
+          t = next;
+      }
+    }
+    if (!ok && last_valid.first)
+      si_->getStateSpace()->interpolate(s1, s2, t, last_valid.first);
+    if (!ok)
+      last_valid.second = t;
+    return count(ok);
+  }
+
+private:
+  /// Reads the two ends; false when they coincide.
+  bool setup(const ob::State* s1, const ob::State* s2, double& sweep, double& floor) const
+  {
+    const double* x = s1->as<ob::RealVectorStateSpace::StateType>()->values;
+    const double* y = s2->as<ob::RealVectorStateSpace::StateType>()->values;
+    double len2 = 0.0;
+    sweep = 0.0;
+    for (std::size_t j = 0; j < radii_.size(); ++j)
+    {
+      a_[j] = x[j];
+      b_[j] = y[j];
+      const double d = y[j] - x[j];
+      len2 += d * d;
+      sweep += radii_[j] * std::abs(d);
+    }
+    const double len = std::sqrt(len2);
+    floor = len > 0.0 ? resolution_ / len : 1.0;
+    if (sweep <= 1e-12)
+      sweep = 1e-12;
+    return len > 1e-12;
+  }
+  const std::vector<double>& at(double t) const
+  {
+    for (std::size_t j = 0; j < q_.size(); ++j)
+      q_[j] = a_[j] + t * (b_[j] - a_[j]);
+    return q_;
+  }
+  bool count(bool ok) const
+  {
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  ClearanceFn clearance_;
+  std::vector<double> radii_;
+  double resolution_, cap_;
+  mutable std::vector<double> a_, b_, q_;
+};
+
 /// Plans from @p start to @p goal in the joint space bounded by @p limits: a straight line
 /// when it is free, else RRTConnect (or RRT*) within the time left, then shortcutting.
+/// Motions are checked with @p clearance and the joints' sweep @p radii (see
+/// SweptMotionValidator), or every `resolution` rad when the options say so.
 /// @return false when no path was found in time.
-bool solveJointSpace(const std::vector<JointLimits>& limits, const std::function<bool(const std::vector<double>&)>& valid,
-                     const std::vector<double>& start, const std::vector<double>& goal, const PlanOptions& o,
-                     Clock::time_point t0, std::vector<std::vector<double>>& path_out)
+bool solveJointSpace(const std::vector<JointLimits>& limits, const ClearanceFn& clearance,
+                     const std::vector<double>& radii, const std::vector<double>& start,
+                     const std::vector<double>& goal, const PlanOptions& o, Clock::time_point t0,
+                     std::vector<std::vector<double>>& path_out)
 {
   const std::size_t n = limits.size();
   auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
@@ -99,12 +219,15 @@ bool solveJointSpace(const std::vector<JointLimits>& limits, const std::function
       [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   std::vector<double> q(n);
-  si->setStateValidityChecker([&valid, &q, n](const ob::State* s) {
+  si->setStateValidityChecker([&clearance, &q, n](const ob::State* s) {
     const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
     q.assign(v, v + n);
-    return valid(q);
+    return clearance(q, 0.0) >= 0.0;
   });
   si->setStateValidityCheckingResolution(o.resolution / std::sqrt(extent2));
+  if (o.swept_checks)
+    si->setMotionValidator(
+        std::make_shared<SweptMotionValidator>(si, clearance, radii, o.resolution, o.clearance_cap));
   si->setup();
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -128,6 +251,8 @@ bool solveJointSpace(const std::vector<JointLimits>& limits, const std::function
   else
     planner = std::make_shared<Seeded<og::RRTConnect>>(si, seed);
   planner->setProblemDefinition(pdef);
+  if (o.range > 0.0)
+    planner->params().setParam("range", std::to_string(o.range));
   planner->setup();
   const double left = o.time_limit - std::chrono::duration<double>(Clock::now() - t0).count();
   if (planner->solve(ob::timedPlannerTerminationCondition(std::max(0.0, left))) != ob::PlannerStatus::EXACT_SOLUTION)
@@ -205,8 +330,10 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
                 "the goal is in collision" + (c.empty() ? std::string() : ": " + c[0].first + " with " + c[0].second));
   }
 
-  const auto free = [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); };
-  if (!solveJointSpace(model.limits(), free, start, goal, o, t0, r.path))
+  const auto clearance = [this](const std::vector<double>& q, double cap) {
+    return world_.clearanceBound(arm_, q, cap);
+  };
+  if (!solveJointSpace(model.limits(), clearance, world_.sweepRadii(arm_), start, goal, o, t0, r.path))
     return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
   r.trajectory = timeParameterize(r.path, o.acceleration, o.sample_period);
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " waypoints");
@@ -215,32 +342,47 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
 bool ArmPlanner::ik(const Eigen::Isometry3d& goal, const std::vector<double>& reference, const IkOptions& o,
                     std::vector<double>& out) const
 {
+  return ik(std::vector<Eigen::Isometry3d>{goal}, reference, o, out);
+}
+
+bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vector<double>& reference,
+                    const IkOptions& o, std::vector<double>& out, const std::function<bool(const std::vector<double>&)>& accept) const
+{
   const ArmModel& model = world_.armModel(arm_);
   const std::size_t n = model.dof();
-  if (!goal.matrix().allFinite() || reference.size() != n)
+  if (goals.empty() || reference.size() != n)
     return false;
-  const Eigen::Isometry3d in_root = world_.armBase(arm_).inverse() * goal;
+  std::vector<Eigen::Isometry3d> in_roots;
+  for (const auto& goal : goals)
+  {
+    if (!goal.matrix().allFinite())
+      return false;
+    in_roots.push_back(world_.armBase(arm_).inverse() * goal);
+  }
   Eigen::Matrix<double, 6, 1> weights;
   const double w_rot = o.orientation ? 0.3 : 0.0;
   weights << 1, 1, 1, w_rot, w_rot, w_rot;
   KDL::ChainIkSolverPos_LMA solver(model.chain(), weights, 1e-7, 300);
   std::mt19937_64 rng(o.seed);
   KDL::JntArray seed(static_cast<unsigned>(n)), sol(static_cast<unsigned>(n));
-  bool found = false;
+  int found = 0;
   double best = std::numeric_limits<double>::infinity();
-  for (int attempt = 0; attempt <= o.restarts; ++attempt)
+  const int n_goals = static_cast<int>(in_roots.size());
+  for (int attempt = 0; attempt < (o.restarts + 1) * n_goals; ++attempt)
   {
-    // The first attempt starts from the reference, the others from random seeds.
+    // The goals in turn; each first from the reference, then from random seeds.
+    const bool from_reference = attempt < n_goals;
+    const Eigen::Isometry3d& in_root = in_roots[static_cast<std::size_t>(attempt % n_goals)];
     for (std::size_t j = 0; j < n; ++j)
     {
       const auto& l = model.limits()[j];
       seed(static_cast<unsigned>(j)) =
-          attempt == 0 ? reference[j]
-                       : std::uniform_real_distribution<double>(l.continuous ? -M_PI : l.lower,
-                                                                l.continuous ? M_PI : l.upper)(rng);
+          from_reference ? reference[j]
+                         : std::uniform_real_distribution<double>(l.continuous ? -M_PI : l.lower,
+                                                                  l.continuous ? M_PI : l.upper)(rng);
     }
     Eigen::Isometry3d target = in_root;
-    if (o.orientation && o.free_roll && attempt > 0)
+    if (o.orientation && o.free_roll && !from_reference)
       target.linear() =
           target.linear() *
           Eigen::AngleAxisd(std::uniform_real_distribution<double>(-M_PI, M_PI)(rng), o.roll_axis).toRotationMatrix();
@@ -286,6 +428,8 @@ bool ArmPlanner::ik(const Eigen::Isometry3d& goal, const std::vector<double>& re
     }
     if (o.collision_free && world_.inCollision(arm_, q))
       continue;
+    if (accept && !accept(q))
+      continue;
     double d = 0.0;
     for (std::size_t j = 0; j < n; ++j)
       d += (q[j] - reference[j]) * (q[j] - reference[j]);
@@ -293,12 +437,11 @@ bool ArmPlanner::ik(const Eigen::Isometry3d& goal, const std::vector<double>& re
     {
       best = d;
       out = q;
-      found = true;
     }
-    if (found && attempt >= 3)
-      break;  // a few solutions to choose from are enough
+    if (++found >= o.solutions)
+      break;
   }
-  return found;
+  return found > 0;
 }
 
 PlanResult ArmPlanner::planToPose(const std::vector<double>& start, const Eigen::Isometry3d& goal,
@@ -383,6 +526,11 @@ CompositePlanner::CompositePlanner(CollisionWorld& world, std::vector<int> arms)
 
 bool CompositePlanner::valid(const std::vector<double>& x) const
 {
+  return clearance(x, 0.0) >= 0.0;
+}
+
+double CompositePlanner::clearance(const std::vector<double>& x, double cap) const
+{
   std::size_t k = 0;
   std::vector<std::vector<double>> qs;
   for (int a : arms_)
@@ -393,10 +541,12 @@ bool CompositePlanner::valid(const std::vector<double>& x) const
   }
   for (std::size_t i = 0; i < arms_.size(); ++i)
     world_.setConfiguration(arms_[i], qs[i]);
-  for (std::size_t i = 0; i < arms_.size(); ++i)
-    if (world_.inCollision(arms_[i], qs[i]))
-      return false;
-  return true;
+  // Two arms that both move come closer by at most the sum of their sweeps, and the
+  // validator bounds the motion by the sum over every arm: each arm's clearance is safe.
+  double least = cap;
+  for (std::size_t i = 0; i < arms_.size() && least >= 0.0; ++i)
+    least = std::min(least, world_.clearanceBound(arms_[i], qs[i], least));
+  return least;
 }
 
 PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::vector<double>& goal,
@@ -428,8 +578,14 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
   std::vector<JointLimits> limits;
   for (int a : arms_)
     limits.insert(limits.end(), world_.armModel(a).limits().begin(), world_.armModel(a).limits().end());
-  const auto free = [this](const std::vector<double>& x) { return valid(x); };
-  if (!solveJointSpace(limits, free, start, goal, o, t0, r.path))
+  std::vector<double> radii;
+  for (int a : arms_)
+  {
+    const auto ra = world_.sweepRadii(a);
+    radii.insert(radii.end(), ra.begin(), ra.end());
+  }
+  const auto clear = [this](const std::vector<double>& x, double cap) { return clearance(x, cap); };
+  if (!solveJointSpace(limits, clear, radii, start, goal, o, t0, r.path))
     return done(PlanCode::TIMED_OUT, "no composite path within " + std::to_string(o.time_limit) + " s");
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " composite waypoints");
 }
