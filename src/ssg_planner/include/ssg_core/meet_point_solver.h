@@ -24,6 +24,7 @@ struct HandoffOptions
   int candidates = 24;            ///< candidate points tried, best clearance first
   double min_clearance = 0.005;   ///< both arms' clearance from everything else, grippers aside [m]
   int feasible = 1;               ///< feasible candidates to find before taking the one with most clearance
+  int ik_restarts = 10;           ///< random IK seeds per arm and candidate (the joint solve does the rest)
   double position_tolerance = 1e-3;  ///< [m]
   double angle_tolerance = 0.02;     ///< [rad]
   std::uint64_t seed = 1;

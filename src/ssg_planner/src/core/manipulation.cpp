@@ -218,6 +218,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     ik.free_roll = true;
     ik.roll_axis = lateralOf(a);  // spins the approach about the object's axis
     ik.seed = opt.motion.seed;
+    ik.restarts = 60;  // only a failing search uses them all
     if (planar(a))
       ik.position_tolerance = 5e-3;  // a single-link arm reaches a circle only
     return ik;
@@ -309,15 +310,20 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       if (o.rfind("obstacle/", 0) == 0 || o.rfind("object/", 0) == 0)
         cw.allow(owner, o, on);
   };
-  // The arm's configuration with its tool `lift` higher (world z), near `from`.
-  constexpr double LIFT = 0.10;
+  // The arm's configuration with its tool 10 cm higher (world z), or 5 cm when that is
+  // out of reach or in collision, near `from`.
   auto above = [&](std::size_t a, const std::vector<double>& from, std::vector<double>& q_up) {
-    Eigen::Isometry3d t = cw.toolPose(collision_arm_[a], from);
-    t.translation().z() += LIFT;
     IkOptions ik = ikOptions(a);
     ik.free_roll = false;
-    ik.collision_free = false;  // checked by the motion planner
-    return ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_up);
+    ik.collision_free = false;  // checked below, for the solution nearest `from`
+    for (const double lift : {0.10, 0.05})
+    {
+      Eigen::Isometry3d t = cw.toolPose(collision_arm_[a], from);
+      t.translation().z() += lift;
+      if (ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_up) && !cw.inCollision(collision_arm_[a], q_up))
+        return true;
+    }
+    return false;
   };
 
   // Stage 2: the primitive tasks (Algorithm 2, lines 6-7).
@@ -344,8 +350,10 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       const bool up = above(first, q, q_up);
       t_motion += ms(tm, Clock::now());
       t_ik += ms(tm, Clock::now());
-      if (!up || !move(first, q_up, r))
+      if (!up)
         return finish(TaskCode::NO_IK_SOLUTION, world_.arms()[first].id + " cannot lift " + object);
+      if (!move(first, q_up, r))
+        return finish(fromPlan(r.code), world_.arms()[first].id + " lift: " + r.message);
       addLeg(first, Leg::TRANSFER, "lift", r, grasp_first);
       allowSupports(sup, false);
     }
@@ -465,8 +473,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     const std::vector<std::string> sup = supports(goal);
     const ArmPlanner p(cw, cl);
     std::vector<double> q_up;
-    IkOptions ik = ikOptions(last);
-    ik.restarts = 60;
+    const IkOptions ik = ikOptions(last);
     allowSupports(sup, true);
     const auto tm = Clock::now();
     const bool found = p.ik(bothWays(goal, holding.inverse()), here, ik, q, [&](const std::vector<double>& q_place) {

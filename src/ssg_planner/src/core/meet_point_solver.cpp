@@ -186,6 +186,7 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
     ik.free_roll = false;
     ik.position_tolerance = o.position_tolerance;
     ik.angle_tolerance = o.angle_tolerance;
+    ik.restarts = o.ik_restarts;
     ik.seed = o.seed + static_cast<std::uint64_t>(h.tried);
     std::vector<double> qa, qb;
     if (!pa.ik(ta, qa0, ik, qa))
