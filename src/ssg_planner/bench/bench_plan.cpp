@@ -82,13 +82,7 @@ void stateChecks(const ssg::World& world, double cap)
   std::mt19937_64 rng(1);
   std::vector<std::vector<double>> qs;
   for (int n = 0; n < 1000; ++n)
-  {
-    std::vector<double> q;
-    for (const auto& l : cw.armModel(arm).limits())
-      q.push_back(std::uniform_real_distribution<double>(l.continuous ? -M_PI : l.lower,
-                                                         l.continuous ? M_PI : l.upper)(rng));
-    qs.push_back(q);
-  }
+    qs.push_back(cw.armModel(arm).randomConfiguration(rng));
   auto time = [&](double c) {
     std::vector<double> us;
     int hits = 0;
@@ -103,8 +97,7 @@ void stateChecks(const ssg::World& world, double cap)
     return std::make_pair(percentile(us, 0.5), hits / 20);
   };
   const auto [check_us, colliding] = time(0.0);
-  const auto [bound_us, unused] = time(cap);
-  (void)unused;
+  const double bound_us = time(cap).first;
   std::printf("State checks, %s arm %s, %zu random configurations (%d in collision): yes/no %.2f us, "
               "clearance bound to %.2f m %.2f us (medians of 20 runs).\n\n",
               world.scene().name.c_str(), world.arms()[0].id.c_str(), qs.size(), colliding, check_us, cap, bound_us);

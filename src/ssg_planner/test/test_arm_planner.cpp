@@ -201,14 +201,8 @@ TEST(ArmPlanner, SweptMotionChecksAreSoundAndAgreeWithDenseChecks)
   std::mt19937_64 rng(17);
   auto random_valid = [&] {
     while (true)
-    {
-      std::vector<double> q;
-      for (const auto& lim : world.armModel(l).limits())
-        q.push_back(std::uniform_real_distribution<double>(lim.continuous ? -M_PI : lim.lower,
-                                                           lim.continuous ? M_PI : lim.upper)(rng));
-      if (planner.valid(q))
+      if (auto q = world.armModel(l).randomConfiguration(rng); planner.valid(q))
         return q;
-    }
   };
   int moves = 0, swept_free = 0, agree = 0;
   for (int n = 0; n < 300; ++n)

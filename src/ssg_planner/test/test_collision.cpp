@@ -203,14 +203,7 @@ struct MovoScene : ::testing::Test
     can.dimensions = {0.035, 0.12};
     world.attach(l, "can", can, at(0.0, 0.0, 0.06));
   }
-  std::vector<double> randomQ(int arm)
-  {
-    std::vector<double> q;
-    for (const auto& lim : world.armModel(arm).limits())
-      q.push_back(std::uniform_real_distribution<double>(lim.continuous ? -M_PI : lim.lower,
-                                                         lim.continuous ? M_PI : lim.upper)(rng));
-    return q;
-  }
+  std::vector<double> randomQ(int arm) { return world.armModel(arm).randomConfiguration(rng); }
 };
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include <urdf_world/types.h>
 #include <map>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -60,6 +61,8 @@ public:
   std::vector<Eigen::Vector3d> jointAxes(const std::vector<double>& q) const;
   /// True when every value of @p q lies within its joint's limits (+ tol).
   bool withinLimits(const std::vector<double>& q, double tol = 1e-9) const;
+  /// A configuration drawn uniformly within the limits (continuous joints in [-pi, pi]).
+  std::vector<double> randomConfiguration(std::mt19937_64& rng) const;
 
 private:
   KDL::Chain chain_;

@@ -557,15 +557,20 @@ struct CollisionWorld::Impl
     return fcl::collide(x.fclObject(), y.fclObject(), req, res) > 0;
   }
 
+  /// Whether two elements whose bound() is @p v (@p exact or not) touch: FCL decides
+  /// when the bound is not exact and does not separate them.
+  static bool touching(const Element& x, const Element& y, double v, bool exact)
+  {
+    return exact ? v < 0.0 : v <= 0.0 && fclCollide(x, y);
+  }
+
   /// True when two elements (bounding boxes already known to meet) touch.
   bool collide(const Element& x, const Element& y) const
   {
     ++checks;
     bool exact;
     const double v = bound(x, y, exact);
-    if (exact)
-      return v < 0.0;
-    return v <= 0.0 && fclCollide(x, y);
+    return touching(x, y, v, exact);
   }
 
   /// Exact distance between two elements, when it is below @p best; else @p best.
@@ -630,19 +635,14 @@ struct CollisionWorld::Impl
       ++checks;
       bool exact;
       const double v = bound(x, y, exact);
-      if (exact ? v < 0.0 : v <= 0.0)
+      if (touching(x, y, v, exact))
       {
-        if (exact || fclCollide(x, y))
-        {
-          hit = true;
-          if (!out)
-            return true;
-          out->emplace_back(owner_names[x.owner], owner_names[y.owner]);
-        }
-        best = 0.0;  // free, but too close to tell how far
-        return false;
+        hit = true;
+        if (!out)
+          return true;
+        out->emplace_back(owner_names[x.owner], owner_names[y.owner]);
       }
-      best = std::min(best, v);
+      best = std::clamp(v, 0.0, best);  // 0: free, but too close to tell how far
       return false;
     };
     auto own = [&](const Element& x) {
@@ -851,11 +851,7 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
     for (int ai : robot.arms)
     {
       Impl::Arm& a = w.arms[ai];
-      std::vector<double> q;
-      for (const auto& l : a.model->limits())
-        q.push_back(std::uniform_real_distribution<double>(l.continuous ? -M_PI : l.lower,
-                                                           l.continuous ? M_PI : l.upper)(rng));
-      w.pose(a, q);
+      w.pose(a, a.model->randomConfiguration(rng));
     }
     std::set<std::uint64_t> seen;
     for (std::size_t x = 0; x < all.size(); ++x)

@@ -477,12 +477,10 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     allowSupports(sup, true);
     const auto tm = Clock::now();
     const bool found = p.ik(bothWays(goal, holding.inverse()), here, ik, q, [&](const std::vector<double>& q_place) {
-      if (!above(last, q_place, q_up))
-        return false;
-      allowSupports(sup, false);
-      const bool free_up = !cw.inCollision(cl, q_up);
+      allowSupports(sup, false);  // above the goal, clear of the support too
+      const bool up = above(last, q_place, q_up);
       allowSupports(sup, true);
-      return free_up;
+      return up;
     });
     allowSupports(sup, false);
     t_motion += ms(tm, Clock::now());

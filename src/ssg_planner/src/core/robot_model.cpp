@@ -120,6 +120,16 @@ bool ArmModel::withinLimits(const std::vector<double>& q, double tol) const
   return true;
 }
 
+std::vector<double> ArmModel::randomConfiguration(std::mt19937_64& rng) const
+{
+  std::vector<double> q;
+  q.reserve(limits_.size());
+  for (const auto& l : limits_)
+    q.push_back(std::uniform_real_distribution<double>(l.continuous ? -M_PI : l.lower,
+                                                       l.continuous ? M_PI : l.upper)(rng));
+  return q;
+}
+
 RobotModel::RobotModel(const std::string& urdf_xml) : urdf_(urdf_xml)
 {
   model_ = urdf::parseURDF(urdf_xml);

@@ -373,14 +373,9 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
     // The goals in turn; each first from the reference, then from random seeds.
     const bool from_reference = attempt < n_goals;
     const Eigen::Isometry3d& in_root = in_roots[static_cast<std::size_t>(attempt % n_goals)];
+    const std::vector<double> start = from_reference ? reference : model.randomConfiguration(rng);
     for (std::size_t j = 0; j < n; ++j)
-    {
-      const auto& l = model.limits()[j];
-      seed(static_cast<unsigned>(j)) =
-          from_reference ? reference[j]
-                         : std::uniform_real_distribution<double>(l.continuous ? -M_PI : l.lower,
-                                                                  l.continuous ? M_PI : l.upper)(rng);
-    }
+      seed(static_cast<unsigned>(j)) = start[j];
     Eigen::Isometry3d target = in_root;
     if (o.orientation && o.free_roll && !from_reference)
       target.linear() =
