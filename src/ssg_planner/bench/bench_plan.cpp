@@ -6,7 +6,9 @@
 // planar 3-DOF arms (links 0.3 0.3 0.15 m, 0.9 m apart), object at one end, goal at
 // the other.
 // Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX --chain-seeds N --robots-dir DIR]
-//                   [--csv OUT.csv] SCENE.yaml...
+//                   [--csv OUT.csv] [--legs] SCENE.yaml...
+// --legs: after each scene task, where the SSG planner's time goes (IK, meet points, each leg).
+// For tuning: --no-baseline (SSG only), --cap M and --range RAD (PlanOptions::clearance_cap, range).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -34,9 +36,17 @@ double percentile(std::vector<double> v, double p)
 
 struct Stats
 {
-  std::vector<double> total, mp, motion;
+  std::vector<double> total, mp, motion, ik;
+  /// per leg of the plan, in order ("arm purpose"): planning times of the successful runs
+  std::vector<std::pair<std::string, std::vector<double>>> legs;
   int ok = 0, runs = 0;
 };
+
+/// Planner settings to try instead of the defaults (0: the default).
+struct Tuning
+{
+  double clearance_cap = 0.0, range = 0.0;
+} tuning;
 
 Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool centralized)
 {
@@ -48,11 +58,25 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
     o.motion.seed = static_cast<std::uint64_t>(s);
     o.motion.time_limit = time_limit;
     o.centralized = centralized;
+    if (tuning.clearance_cap > 0.0)
+      o.motion.clearance_cap = tuning.clearance_cap;
+    if (tuning.range > 0.0)
+      o.motion.range = tuning.range;
     const auto t0 = std::chrono::steady_clock::now();
     const auto tp = planner.plan(task.object, task.goal, o);
     st.total.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     st.mp.push_back(tp.t_meet_points);
     st.motion.push_back(tp.t_motion);
+    st.ik.push_back(tp.t_ik);
+    if (tp.ok())
+      for (std::size_t k = 0; k < tp.legs.size(); ++k)
+      {
+        const std::string name = world.arms()[tp.legs[k].arm].id + " " + tp.legs[k].purpose;
+        if (st.legs.size() <= k)
+          st.legs.emplace_back(name, std::vector<double>());
+        if (st.legs[k].first == name)
+          st.legs[k].second.push_back(tp.legs[k].planning_ms);
+      }
     st.ok += tp.ok();
     ++st.runs;
   }
@@ -103,6 +127,16 @@ void stateChecks(const ssg::World& world, double cap)
               world.scene().name.c_str(), world.arms()[0].id.c_str(), qs.size(), colliding, check_us, cap, bound_us);
 }
 
+/// Where the time of one task goes: IK, meet points and each leg's motion (medians).
+void breakdown(const std::string& scene, const std::string& task, const Stats& st)
+{
+  std::printf("\n%s %s, ssg, medians over %d seeds: IK %.2f ms, meet points %.2f ms; legs:", scene.c_str(),
+              task.c_str(), st.runs, percentile(st.ik, 0.5), percentile(st.mp, 0.5));
+  for (const auto& [name, t] : st.legs)
+    std::printf(" %s %.2f (p95 %.2f, %zu runs);", name.c_str(), percentile(t, 0.5), percentile(t, 0.95), t.size());
+  std::printf("\n\n");
+}
+
 std::string chainScene(int n)
 {
   std::string s = "name: chain_" + std::to_string(n) + "\ngraph: {reach_model: sphere, weight: hops}\nrobots:\n";
@@ -134,6 +168,7 @@ int main(int argc, char** argv)
 int benchMain(int argc, char** argv)
 {
   int seeds = 50, chains = 0, chain_seeds = 10;
+  bool legs = false, baseline = true;
   double time_limit = 5.0;
   std::string robots_dir, csv_path;
   std::vector<std::string> scenes;
@@ -150,6 +185,14 @@ int benchMain(int argc, char** argv)
       chain_seeds = std::stoi(argv[++i]);
     else if (a == "--robots-dir" && i + 1 < argc)
       robots_dir = argv[++i];
+    else if (a == "--legs")
+      legs = true;
+    else if (a == "--no-baseline")
+      baseline = false;
+    else if (a == "--cap" && i + 1 < argc)
+      tuning.clearance_cap = std::stod(argv[++i]);
+    else if (a == "--range" && i + 1 < argc)
+      tuning.range = std::stod(argv[++i]);
     else if (a == "--csv" && i + 1 < argc)
       csv_path = argv[++i];
     else
@@ -171,8 +214,12 @@ int benchMain(int argc, char** argv)
     for (const auto& task : world.scene().tasks)
     {
       const int arms = static_cast<int>(world.arms().size());
-      row(world.scene().name, task.name, "ssg", run(world, task, seeds, time_limit, false), csv, arms);
-      row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, arms);
+      const Stats st = run(world, task, seeds, time_limit, false);
+      row(world.scene().name, task.name, "ssg", st, csv, arms);
+      if (baseline)
+        row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, arms);
+      if (legs)
+        breakdown(world.scene().name, task.name, st);
     }
   }
   if (chains >= 2)

@@ -228,6 +228,53 @@ TEST_F(MovoScene, ClearanceBoundIsALowerBoundAndAgreesOnContact)
   EXPECT_GT(bounded, free / 2);  // the bound is useful, not just 0
 }
 
+TEST_F(MovoScene, SweepChannelsCertifyTheMovesTheyClear)
+{
+  const auto channels = world.sweepChannels(l);
+  ASSERT_GT(channels.size(), 7u);
+  const auto radii = world.sweepRadii(l);
+  std::normal_distribution<double> dir(0.0, 0.3);
+  int moves = 0, longer = 0;
+  for (int n = 0; n < 600; ++n)
+  {
+    const auto q1 = randomQ(l);
+    std::vector<double> bounds(channels.size(), 0.2);
+    const double least = world.channelClearances(l, q1, bounds);
+    ASSERT_EQ(least < 0.0, world.inCollision(l, q1)) << "sample " << n;
+    if (least < 0.0)
+      continue;
+    EXPECT_LE(least, world.clearance(l, q1) + 1e-9) << "sample " << n;
+    std::vector<double> dq(q1.size());
+    for (double& d : dq)
+      d = dir(rng);
+    // The stretch of q1 + s dq that the channels clear, and the one the whole-arm bound clears.
+    double step = 1.0, sweep = 0.0;
+    for (std::size_t c = 0; c < channels.size(); ++c)
+    {
+      double d = 0.0;
+      for (std::size_t j = 0; j < dq.size(); ++j)
+        d += channels[c].radii[j] * std::abs(dq[j]);
+      if (d > 0.0)
+        step = std::min(step, bounds[c] / d);
+    }
+    for (std::size_t j = 0; j < dq.size(); ++j)
+      sweep += radii[j] * std::abs(dq[j]);
+    const double whole = std::min(1.0, world.clearanceBound(l, q1, 0.2) / sweep);
+    EXPECT_GE(step, whole - 1e-12) << "sample " << n;
+    longer += step > 1.5 * whole;
+    ++moves;
+    for (int k = 1; k <= 100; ++k)
+    {
+      auto q = q1;
+      for (std::size_t j = 0; j < q.size(); ++j)
+        q[j] += step * k / 100.0 * dq[j];
+      ASSERT_FALSE(world.inCollision(l, q)) << "sample " << n << " at " << k << "% of a certified stretch";
+    }
+  }
+  EXPECT_GT(moves, 100);
+  EXPECT_GT(longer, moves / 4);  // the channels matter: a close pair that hardly moves no longer bounds all
+}
+
 TEST_F(MovoScene, SweepRadiiBoundHowFarTheArmMoves)
 {
   const auto radii = world.sweepRadii(l);

@@ -38,12 +38,13 @@ struct PlanOptions
   /// Largest joint step between checked states [rad]. With links padded by p (see
   /// ManipulationPlanner) and a reach L, 2 p / L keeps the true shapes clear in between.
   double resolution = 0.005;
-  /// Motions checked with a clearance certificate (CollisionWorld::clearanceBound and
-  /// sweepRadii): a state with clearance c clears the stretch of a move that cannot
-  /// bring any point nearer than c; `resolution` is the step where c is too small.
+  /// Motions checked with a clearance certificate (CollisionWorld::sweepChannels and
+  /// channelClearances): a state whose pairs of parts have clearances d_c clears the
+  /// stretch of a move that cannot bring any pair nearer than its d_c; `resolution` is
+  /// the step where that is too small.
   /// False: every state at `resolution` along the move (OMPL's discrete validator).
   bool swept_checks = true;
-  double clearance_cap = 0.05;       ///< clearance computed up to this much [m]
+  double clearance_cap = 0.1;        ///< clearance computed up to this much [m]
   double range = 2.0;                ///< the planner's longest tree edge [rad]; 0: OMPL's default
   double acceleration = 1.0;         ///< joint acceleration limit [rad/s^2]
   double sample_period = 0.05;       ///< time between trajectory points [s]
@@ -133,8 +134,13 @@ public:
 
 private:
   bool valid(const std::vector<double>& x) const;
-  double clearance(const std::vector<double>& x, double cap) const;
+  /// Every arm at its part of @p x; -1 when one is in collision. With @p bounds (the
+  /// channels() caps on entry), each channel's clearance bound, and the least.
+  double clearance(const std::vector<double>& x, std::vector<double>* bounds) const;
+  /// Each arm's clearance channels over the composite coordinates (their radii).
+  std::vector<std::vector<double>> channels() const;
   CollisionWorld& world_;
   std::vector<int> arms_;
+  mutable std::vector<std::size_t> channel_counts_;  // channels per arm, set by channels()
 };
 }  // namespace ssg

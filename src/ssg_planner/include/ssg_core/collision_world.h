@@ -23,6 +23,15 @@ class OcTree;
 
 namespace ssg
 {
+/// One clearance channel of an arm (CollisionWorld::sweepChannels).
+struct SweepChannel
+{
+  /// Per joint: how far that joint's motion can move the channel's two parts against
+  /// each other, per unit, whatever the configuration [m/rad, m/m].
+  std::vector<double> radii;
+  bool world = false;  ///< one part is everything but the arm (other arms included)
+};
+
 /// Collision checking of the arms against each other, themselves and the world.
 /// Every collision element has an owner name: "<robot>/<link>" for robot links,
 /// "obstacle/<id>" for obstacles, "object/<id>" for objects (free or held), "octree".
@@ -116,6 +125,15 @@ public:
   /// move per unit of that joint's motion, whatever the configuration [m/rad, m/m]: a
   /// straight joint-space move by dq moves no point by more than sum_j radii[j] |dq_j|.
   std::vector<double> sweepRadii(int arm) const;
+  /// Finer certificates: the clearance of arm @p arm split into channels, one per pair
+  /// of parts that move rigidly (everything else and a link, two links, the held object
+  /// and a link). Only the joints between a channel's parts move them against each other,
+  /// so a close pair that hardly moves (two wrist links) no longer shortens every step.
+  std::vector<SweepChannel> sweepChannels(int arm) const;
+  /// -1 when arm @p arm at @p q touches anything it may not; else lowers each bounds[c]
+  /// (on entry, channel c's cap [m]) to a lower bound on channel c's clearance, and
+  /// returns the least. @p bounds has one entry per sweepChannels() channel.
+  double channelClearances(int arm, const std::vector<double>& q, std::vector<double>& bounds) const;
   /// The owner names of what a solid @p shape at @p pose (world) would touch: obstacles,
   /// free objects, the octree, the robots' bodies, and (with @p arms) the arms where they are.
   std::vector<std::string> shapeContacts(const Shape& shape, const Eigen::Isometry3d& pose, bool arms = true) const;

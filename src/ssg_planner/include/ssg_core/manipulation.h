@@ -47,6 +47,7 @@ struct Leg
   Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();  ///< object in the tool frame (TRANSFER)
   double start_time = 0.0;   ///< from the start of the plan [s]
   Trajectory trajectory;     ///< times from the start of the leg
+  double planning_ms = 0.0;  ///< time its motion took to plan [ms]
 };
 
 struct GraspEvent

@@ -63,6 +63,13 @@ public:
   bool withinLimits(const std::vector<double>& q, double tol = 1e-9) const;
   /// A configuration drawn uniformly within the limits (continuous joints in [-pi, pi]).
   std::vector<double> randomConfiguration(std::mt19937_64& rng) const;
+  /// One local inverse-kinematics solve: damped least squares (Levenberg-Marquardt) on
+  /// KDL's forward kinematics and Jacobian, from @p seed toward the tip pose @p target
+  /// (root frame). The orientation error counts @p rot_weight m per rad (0: position
+  /// only). @p q holds where it stopped; @return true when it converged (the caller
+  /// checks limits and tolerances). @p iterations, when given, counts the steps.
+  bool localIk(const std::vector<double>& seed, const Eigen::Isometry3d& target, double rot_weight,
+               std::vector<double>& q, int max_iterations = 100, int* iterations = nullptr) const;
 
 private:
   KDL::Chain chain_;

@@ -241,6 +241,7 @@ struct CollisionWorld::Impl
     double extent = 0.0;       // radius of a ball about the shape's origin that holds it
     Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  // shape in its link frame
     int anchor = -1;  // arm chain segment that carries it; -1: the arm root
+    int channel = 0;  // an arm's element: its clearance channel against the rest
     Eigen::Isometry3d local = Eigen::Isometry3d::Identity();   // shape in the anchor frame
     // Where it is: pose, bounding box, bounding capsule's centre and half axis (world).
     Eigen::Isometry3d tf = Eigen::Isometry3d::Identity();
@@ -324,8 +325,36 @@ struct CollisionWorld::Impl
     std::string held_id;
     Shape held_shape;
     Eigen::Isometry3d held_in_tool = Eigen::Isometry3d::Identity();
-    std::vector<std::pair<int, int>> self_pairs;              // element indices to test
+    struct SelfPair
+    {
+      int x, y, channel;  // element indices, clearance channel
+    };
+    std::vector<SelfPair> self_pairs;                         // to test
     int tip_segment = -1;
+    /// Clearance channels (CollisionWorld::sweepChannels): the two parts of each, as
+    /// pieces: kWorld, -1 (the arm root), a chain segment, or the held object
+    /// (segments.size()); channel_of[piece index pair] the channel.
+    std::vector<std::pair<int, int>> channel_parts;
+    std::vector<int> channel_of;
+    int pieceIndex(int piece) const { return piece + 2; }
+    int channel(int lo, int hi) const
+    {
+      return channel_of[static_cast<std::size_t>(pieceIndex(lo) * (static_cast<int>(segments.size()) + 3) +
+                                                 pieceIndex(hi))];
+    }
+    int addChannel(int lo, int hi)
+    {
+      const std::size_t n = segments.size() + 3;
+      channel_of.resize(n * n, -1);
+      int& c = channel_of[static_cast<std::size_t>(pieceIndex(lo)) * n + static_cast<std::size_t>(pieceIndex(hi))];
+      if (c < 0)
+      {
+        c = static_cast<int>(channel_parts.size());
+        channel_parts.emplace_back(lo, hi);
+      }
+      return c;
+    }
+    int heldPiece() const { return static_cast<int>(segments.size()); }
     /// Runs of elements carried by one segment, with their bounding box.
     struct Group
     {
@@ -362,6 +391,7 @@ struct CollisionWorld::Impl
   std::size_t acm_n = 0;
   mutable std::size_t checks = 0;
   mutable std::vector<Eigen::Isometry3d> frames;  // scratch: segment frames
+  static constexpr int kWorld = -2;                // a channel piece: everything but the arm
 
   void allowPair(int a, int b, bool on)
   {
@@ -620,21 +650,25 @@ struct CollisionWorld::Impl
     return false;
   }
 
-  /// Arm @p a (already posed) against the rest and itself: -1 when something it may not
-  /// touch overlaps it, else a lower bound on its clearance from all that, at most
-  /// @p cap [m] (0: a plain yes/no test). With @p out, every contact is listed.
-  double sweep(int a, double cap, std::vector<std::pair<std::string, std::string>>* out) const
+  /// Arm @p a (already posed) against the rest and itself: false when something it may
+  /// not touch overlaps it (with @p out, every contact is listed). Else lowers best[k] to
+  /// a lower bound on the clearance of the pairs of slot k (0 when free but too close to
+  /// bound), where slot k is the pair's clearance channel with @p channels, else 0; the
+  /// caller sets each best[k] to its cap (0: a plain yes/no test).
+  bool sweep(int a, double* best, bool channels, std::vector<std::pair<std::string, std::string>>* out) const
   {
     const Arm& arm = arms[a];
-    double best = cap;
     bool hit = false;
     // true: stop (a contact found and not listing them all).
-    auto pair = [&](const Element& x, const Element& y) {
-      if (boxDistance2(x.lo, x.hi, y.lo, y.hi) > best * best || isAllowed(x.owner, y.owner))
+    auto pair = [&](const Element& x, const Element& y, double& b) {
+      const double box2 = boxDistance2(x.lo, x.hi, y.lo, y.hi);
+      if (box2 > b * b || isAllowed(x.owner, y.owner))
         return false;
       ++checks;
       bool exact;
-      const double v = bound(x, y, exact);
+      double v = bound(x, y, exact);
+      if (!exact)
+        v = std::max(v, std::sqrt(box2));  // the bounding boxes' gap bounds it too
       if (touching(x, y, v, exact))
       {
         hit = true;
@@ -642,25 +676,27 @@ struct CollisionWorld::Impl
           return true;
         out->emplace_back(owner_names[x.owner], owner_names[y.owner]);
       }
-      best = std::clamp(v, 0.0, best);  // 0: free, but too close to tell how far
+      b = std::clamp(v, 0.0, b);
       return false;
     };
-    auto own = [&](const Element& x) {
-      return forEachOther(a, x.lo, x.hi, best, [&](const Element& y) { return pair(x, y); });
+    auto slot = [&](int channel) -> double& { return best[channels ? channel : 0]; };
+    auto own = [&](const Element& x, double& b) {
+      return forEachOther(a, x.lo, x.hi, b, [&](const Element& y) { return pair(x, y, b); });
     };
     for (const auto& e : arm.elements)
-      if (own(*e))
-        return -1.0;
-    if (arm.held && own(*arm.held))
-      return -1.0;
-    for (const auto& [i, j] : arm.self_pairs)
-      if (pair(*arm.elements[i], *arm.elements[j]))
-        return -1.0;
+      if (own(*e, slot(e->channel)))
+        return false;
+    const int held_piece = arm.heldPiece();
+    if (arm.held && own(*arm.held, slot(arm.channel(kWorld, held_piece))))
+      return false;
+    for (const auto& p : arm.self_pairs)
+      if (pair(*arm.elements[p.x], *arm.elements[p.y], slot(p.channel)))
+        return false;
     if (arm.held)
       for (const auto& e : arm.elements)
-        if (pair(*arm.held, *e))
-          return -1.0;
-    return hit ? -1.0 : best;
+        if (pair(*arm.held, *e, slot(arm.channel(e->anchor, held_piece))))
+          return false;
+    return !hit;
   }
 };
 
@@ -893,7 +929,16 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
       for (std::size_t y = x + 1; y < a.elements.size(); ++y)
         if (rigidOf(*a.elements[x]) != rigidOf(*a.elements[y]) &&
             !w.isAllowed(a.elements[x]->owner, a.elements[y]->owner))
-          a.self_pairs.emplace_back(static_cast<int>(x), static_cast<int>(y));
+          a.self_pairs.push_back({static_cast<int>(x), static_cast<int>(y),
+                                  a.addChannel(a.elements[x]->anchor, a.elements[y]->anchor)});
+    // The other channels: each segment's elements and the held object against the rest,
+    // and the held object against each segment's elements.
+    for (auto& e : a.elements)
+    {
+      e->channel = a.addChannel(Impl::kWorld, e->anchor);
+      a.addChannel(e->anchor, a.heldPiece());
+    }
+    a.addChannel(Impl::kWorld, a.heldPiece());
     w.pose(a, a.q);
   }
   return r;
@@ -1120,7 +1165,24 @@ double CollisionWorld::clearanceBound(int a, const std::vector<double>& q, doubl
   Impl& w = *impl_;
   w.poseOthers(a);
   w.pose(w.arms.at(a), q);
-  return w.sweep(a, std::max(0.0, cap), nullptr);
+  double best = std::max(0.0, cap);
+  return w.sweep(a, &best, false, nullptr) ? best : -1.0;
+}
+
+double CollisionWorld::channelClearances(int a, const std::vector<double>& q, std::vector<double>& bounds) const
+{
+  Impl& w = *impl_;
+  Impl::Arm& arm = w.arms.at(a);
+  if (bounds.size() != arm.channel_parts.size())
+    throw std::invalid_argument("channelClearances: " + std::to_string(bounds.size()) + " bounds for " +
+                                std::to_string(arm.channel_parts.size()) + " channels");
+  w.poseOthers(a);
+  w.pose(arm, q);
+  for (double& b : bounds)
+    b = std::max(0.0, b);
+  if (!w.sweep(a, bounds.data(), true, nullptr))
+    return -1.0;
+  return bounds.empty() ? 0.0 : *std::min_element(bounds.begin(), bounds.end());
 }
 
 bool CollisionWorld::inCollision() const
@@ -1137,7 +1199,8 @@ std::vector<std::pair<std::string, std::string>> CollisionWorld::contacts(int a,
   w.poseOthers(a);
   w.pose(w.arms.at(a), q);
   std::vector<std::pair<std::string, std::string>> out;
-  w.sweep(a, 0.0, &out);
+  double best = 0.0;
+  w.sweep(a, &best, false, &out);
   return out;
 }
 
@@ -1162,41 +1225,58 @@ double CollisionWorld::clearance(int a, const std::vector<double>& q) const
     for (const auto& e : arm.elements)
       best = w.distance(*arm.held, *e, best);
   }
-  for (const auto& [i, j] : arm.self_pairs)
-    best = w.distance(*arm.elements[i], *arm.elements[j], best);
+  for (const auto& p : arm.self_pairs)
+    best = w.distance(*arm.elements[p.x], *arm.elements[p.y], best);
   return best;
 }
 
-std::vector<double> CollisionWorld::sweepRadii(int a) const
+std::vector<SweepChannel> CollisionWorld::sweepChannels(int a) const
 {
   const Impl::Arm& arm = impl_->arms.at(a);
-  const std::size_t n_seg = arm.segments.size();
-  // reach[s]: from the origin of segment s's frame to the farthest point of the shapes
-  // that segment s and those after it carry. Along the chain, the distances between a
-  // joint's axis point and the next frame's origin are fixed, whatever q is.
-  std::vector<double> carried(n_seg, 0.0);
+  const int n_seg = static_cast<int>(arm.segments.size());
+  // carried[p]: from the origin of the frame of piece p (a segment; the held object: the
+  // tip's) to the farthest point of the shapes it carries.
+  std::vector<double> carried(static_cast<std::size_t>(n_seg) + 1, 0.0);
   for (const auto& e : arm.elements)
     if (e->anchor >= 0)
       carried[e->anchor] = std::max(carried[e->anchor], e->local.translation().norm() + e->extent);
   if (arm.held)
-    carried[arm.tip_segment] =
-        std::max(carried[arm.tip_segment], arm.held_in_tool.translation().norm() + arm.held->extent);
-  std::vector<double> reach(n_seg, 0.0);  // from frame s's origin
-  for (std::size_t k = n_seg; k-- > 0;)
+    carried[n_seg] = arm.held_in_tool.translation().norm() + arm.held->extent;
+  std::vector<SweepChannel> out;
+  for (const auto& [lo, hi] : arm.channel_parts)
   {
-    reach[k] = carried[k];
-    if (k + 1 < n_seg)
-      reach[k] = std::max(reach[k], arm.segments[k + 1].span + reach[k + 1]);
+    SweepChannel c;
+    c.world = lo == Impl::kWorld;
+    const int last = hi == arm.heldPiece() ? arm.tip_segment : hi;  // the segment that carries piece hi
+    // Joint s moves piece hi against piece lo when lo < s <= last. Along the chain, the
+    // distances between a joint's axis point and the next frames' origins are fixed,
+    // whatever q is: a lever about the axis, then the spans, then what hi carries.
+    double reach = carried[static_cast<std::size_t>(hi < 0 ? 0 : hi)] * (hi >= 0);
+    for (int s = last; s >= 0; --s)
+    {
+      const Impl::Segment& seg = arm.segments[static_cast<std::size_t>(s)];
+      double r = 0.0;
+      if (s > lo && seg.type == 1)
+        r = (seg.tip.translation() - seg.origin).norm() + reach;
+      else if (s > lo && seg.type == 2)
+        r = 1.0;  // a prismatic joint moves everything beyond it by as much
+      if (seg.type != 0)
+        c.radii.push_back(r);
+      reach += seg.span;
+    }
+    std::reverse(c.radii.begin(), c.radii.end());
+    c.radii.resize(arm.model->dof(), 0.0);  // joints beyond piece hi do not move it
+    out.push_back(std::move(c));
   }
-  std::vector<double> radii;
-  for (std::size_t s = 0; s < n_seg; ++s)
-  {
-    const Impl::Segment& seg = arm.segments[s];
-    if (seg.type == 1)
-      radii.push_back((seg.tip.translation() - seg.origin).norm() + reach[s]);  // lever about the axis point
-    else if (seg.type == 2)
-      radii.push_back(1.0);  // a prismatic joint moves everything beyond it by as much
-  }
+  return out;
+}
+
+std::vector<double> CollisionWorld::sweepRadii(int a) const
+{
+  std::vector<double> radii(impl_->arms.at(a).model->dof(), 0.0);
+  for (const auto& c : sweepChannels(a))
+    for (std::size_t j = 0; j < radii.size(); ++j)
+      radii[j] = std::max(radii[j], c.radii[j]);
   return radii;
 }
 

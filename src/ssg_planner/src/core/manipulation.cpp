@@ -236,6 +236,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     leg.grasp = grasp;
     leg.start_time = time;
     leg.trajectory = r.trajectory;
+    leg.planning_ms = 1e3 * r.planning_time;
     time += r.trajectory.duration();
     tp.legs.push_back(std::move(leg));
     cw.setConfiguration(collision_arm_[a], r.path.back());

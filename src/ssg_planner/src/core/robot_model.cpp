@@ -1,6 +1,8 @@
 #include "ssg_core/robot_model.h"
 
+#include <Eigen/Cholesky>
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 #include <urdf_parser/urdf_parser.h>
 
@@ -208,5 +210,82 @@ Eigen::Isometry3d RobotModel::linkPose(const std::string& link, const std::map<s
     f = f * seg.pose(q);
   }
   return toEigen(f);
+}
+bool ArmModel::localIk(const std::vector<double>& seed, const Eigen::Isometry3d& target, double rot_weight,
+                       std::vector<double>& q, int max_iterations, int* iterations) const
+{
+  const unsigned n = static_cast<unsigned>(dof());
+  if (seed.size() != n)
+    throw ModelError("arm " + root_ + "->" + tip_ + ": expected " + std::to_string(n) + " joint values for IK");
+  KDL::ChainFkSolverPos_recursive fk(chain_);
+  KDL::ChainJntToJacSolver jac_solver(chain_);
+  KDL::Frame goal;
+  for (int r = 0; r < 3; ++r)
+  {
+    goal.p[r] = target.translation()[r];
+    for (int c = 0; c < 3; ++c)
+      goal.M(r, c) = target.linear()(r, c);
+  }
+  KDL::JntArray x(n), trial(n);
+  for (unsigned j = 0; j < n; ++j)
+    x(j) = seed[j];
+  // Weighted error: position [m] and rotation vector [rad] x rot_weight, base frame.
+  auto error = [&](const KDL::JntArray& at, Eigen::Matrix<double, 6, 1>& e) {
+    KDL::Frame f;
+    fk.JntToCart(at, f);
+    const KDL::Twist d = KDL::diff(f, goal);
+    for (int i = 0; i < 3; ++i)
+    {
+      e[i] = d.vel[i];
+      e[3 + i] = rot_weight * d.rot[i];
+    }
+    return e.squaredNorm();
+  };
+  Eigen::Matrix<double, 6, 1> e, e_trial;
+  double err = error(x, e), lambda = 1e-2;
+  KDL::Jacobian jac(n);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
+  bool converged = false;
+  int it = 0;
+  for (; it < max_iterations; ++it)
+  {
+    if (err < 1e-14)
+    {
+      converged = true;
+      break;
+    }
+    jac_solver.JntToJac(x, jac);
+    J = jac.data;
+    J.bottomRows<3>() *= rot_weight;
+    // Damped step dq = J^T (J J^T + lambda I)^-1 e; a step that does not lower the
+    // error raises the damping and is taken again.
+    bool better = false;
+    while (!better && lambda < 1e8)
+    {
+      const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + lambda * Eigen::Matrix<double, 6, 6>::Identity();
+      const Eigen::VectorXd dq = J.transpose() * A.ldlt().solve(e);
+      for (unsigned j = 0; j < n; ++j)
+        trial(j) = x(j) + dq[j];
+      const double err_trial = error(trial, e_trial);
+      if (err_trial < err)
+      {
+        better = true;
+        x = trial;
+        e = e_trial;
+        err = err_trial;
+        lambda = std::max(1e-9, 0.3 * lambda);
+      }
+      else
+        lambda *= 10.0;
+    }
+    if (!better)
+      break;  // a local minimum
+  }
+  if (iterations)
+    *iterations = it;
+  q.resize(n);
+  for (unsigned j = 0; j < n; ++j)
+    q[j] = x(j);
+  return converged;
 }
 }  // namespace ssg

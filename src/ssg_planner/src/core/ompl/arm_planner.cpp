@@ -1,7 +1,6 @@
 // All OMPL glue of the core lives in this folder.
 #include "ssg_core/arm_planner.h"
 
-#include <kdl/chainiksolverpos_lma.hpp>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
@@ -15,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <random>
 
 namespace ob = ompl::base;
@@ -75,70 +75,76 @@ std::string vec(const std::vector<double>& q)
   return s + "]";
 }
 
-/// Clearance of a configuration, as CollisionWorld::clearanceBound: -1 in collision, else
-/// a lower bound capped at the second argument [m].
-using ClearanceFn = std::function<double(const std::vector<double>&, double)>;
+/// What certified motion checks need of the world, for states of n coordinates.
+struct Certificate
+{
+  /// Per clearance channel, per coordinate: how far a unit of that coordinate's motion
+  /// can bring the channel's parts together [m] (CollisionWorld::sweepChannels).
+  std::vector<std::vector<double>> radii;
+  /// -1 when the state is in collision; else lowers each bounds[c] (on entry channel c's
+  /// cap [m]) to a lower bound on channel c's clearance.
+  std::function<double(const std::vector<double>&, std::vector<double>&)> clearance;
+};
 
-/// Motion checks with a certificate. A straight joint-space move by dq moves no point of
-/// the bodies by more than sum_j radii_j |dq_j| (CollisionWorld::sweepRadii), so a state
-/// with clearance c clears the stretch of the move within c / that sum of it. Where the
-/// clearance is too small to be worth it, states are checked every `resolution` rad of
-/// joint motion, as OMPL's discrete validator does; the move is walked from both ends.
+/// Motion checks with a certificate. A straight move by dq brings the two parts of a
+/// clearance channel c nearer by at most D_c = sum_j radii_cj |dq_j|, so a state whose
+/// channel c has clearance d_c clears the stretch of the move within min_c d_c / D_c of
+/// it. Where that is too small to be worth it, states are checked every `resolution`
+/// rad of joint motion, as OMPL's discrete validator does; the move is walked from both
+/// ends.
 class SweptMotionValidator : public ob::MotionValidator
 {
 public:
-  SweptMotionValidator(const ob::SpaceInformationPtr& si, ClearanceFn clearance, std::vector<double> radii,
-                       double resolution, double cap)
+  SweptMotionValidator(const ob::SpaceInformationPtr& si, const Certificate& certificate, double resolution,
+                       double cap)
     : ob::MotionValidator(si)
-    , clearance_(std::move(clearance))
-    , radii_(std::move(radii))
+    , cert_(certificate)
     , resolution_(resolution)
     , cap_(cap)
-    , a_(radii_.size())
-    , b_(radii_.size())
-    , q_(radii_.size())
+    , n_(si->getStateDimension())
+    , a_(n_)
+    , b_(n_)
+    , q_(n_)
+    , sweep_(cert_.radii.size())
+    , bounds_(cert_.radii.size())
   {
   }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override
   {
-    double sweep, floor;
-    if (!setup(s1, s2, sweep, floor))
-      return count(clearance_(b_, 0.0) >= 0.0);
+    if (!setup(s1, s2))
+      return count(step(b_, 0.0) >= 0.0);
     double lo = 0.0, hi = 1.0;
-    double c_hi = clearance_(b_, std::min(cap_, sweep));
-    if (c_hi < 0.0)
+    double step_hi = step(b_, 1.0);
+    if (step_hi < 0.0)
       return count(false);
-    double c_lo = clearance_(a_, std::min(cap_, sweep));
-    if (c_lo < 0.0)
+    double step_lo = step(a_, 1.0);
+    if (step_lo < 0.0)
       return count(false);
     while (true)
     {
-      const double step_lo = std::max(c_lo / sweep, floor), step_hi = std::max(c_hi / sweep, floor);
       if (lo + step_lo >= hi - step_hi)
         return count(true);
       lo += step_lo;
       hi -= step_hi;
-      const double gap = std::min(cap_, (hi - lo) * sweep);
-      if ((c_lo = clearance_(at(lo), gap)) < 0.0 || (c_hi = clearance_(at(hi), gap)) < 0.0)
+      if ((step_lo = step(at(lo), hi - lo)) < 0.0 || (step_hi = step(at(hi), hi - lo)) < 0.0)
         return count(false);
     }
   }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override
   {
-    double sweep, floor;
     bool ok = true;
     double t = 0.0;
-    if (!setup(s1, s2, sweep, floor))
-      ok = clearance_(b_, 0.0) >= 0.0;
+    if (!setup(s1, s2))
+      ok = step(b_, 0.0) >= 0.0;
     else
     {
-      double c = clearance_(a_, std::min(cap_, sweep));
+      double c = std::max(step(a_, 1.0), floor_);
       while (ok && t < 1.0)
       {
-        const double next = std::min(1.0, t + std::max(std::max(c, 0.0) / sweep, floor));
-        c = clearance_(next >= 1.0 ? b_ : at(next), std::min(cap_, (1.0 - next) * sweep));
+        const double next = std::min(1.0, t + c);
+        c = step(next >= 1.0 ? b_ : at(next), 1.0 - next);
         if (c < 0.0)
           ok = false;
         else
@@ -153,30 +159,45 @@ public:
   }
 
 private:
-  /// Reads the two ends; false when they coincide.
-  bool setup(const ob::State* s1, const ob::State* s2, double& sweep, double& floor) const
+  /// Reads the two ends and each channel's sweep; false when they coincide.
+  bool setup(const ob::State* s1, const ob::State* s2) const
   {
     const double* x = s1->as<ob::RealVectorStateSpace::StateType>()->values;
     const double* y = s2->as<ob::RealVectorStateSpace::StateType>()->values;
     double len2 = 0.0;
-    sweep = 0.0;
-    for (std::size_t j = 0; j < radii_.size(); ++j)
+    for (std::size_t j = 0; j < n_; ++j)
     {
       a_[j] = x[j];
       b_[j] = y[j];
-      const double d = y[j] - x[j];
-      len2 += d * d;
-      sweep += radii_[j] * std::abs(d);
+      len2 += (y[j] - x[j]) * (y[j] - x[j]);
+    }
+    for (std::size_t c = 0; c < sweep_.size(); ++c)
+    {
+      sweep_[c] = 0.0;
+      for (std::size_t j = 0; j < n_; ++j)
+        sweep_[c] += cert_.radii[c][j] * std::abs(b_[j] - a_[j]);
     }
     const double len = std::sqrt(len2);
-    floor = len > 0.0 ? resolution_ / len : 1.0;
-    if (sweep <= 1e-12)
-      sweep = 1e-12;
+    floor_ = len > 0.0 ? resolution_ / len : 1.0;
     return len > 1e-12;
+  }
+  /// The stretch of the move (a fraction of it) that the state @p q clears, looking
+  /// @p left ahead, at least the floor; -1 when @p q is in collision.
+  double step(const std::vector<double>& q, double left) const
+  {
+    for (std::size_t c = 0; c < sweep_.size(); ++c)
+      bounds_[c] = std::min(cap_, sweep_[c] * left);
+    if (cert_.clearance(q, bounds_) < 0.0)
+      return -1.0;
+    double t = left;
+    for (std::size_t c = 0; c < sweep_.size(); ++c)
+      if (sweep_[c] > 0.0)
+        t = std::min(t, bounds_[c] / sweep_[c]);
+    return std::max(t, floor_);
   }
   const std::vector<double>& at(double t) const
   {
-    for (std::size_t j = 0; j < q_.size(); ++j)
+    for (std::size_t j = 0; j < n_; ++j)
       q_[j] = a_[j] + t * (b_[j] - a_[j]);
     return q_;
   }
@@ -185,19 +206,20 @@ private:
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
-  ClearanceFn clearance_;
-  std::vector<double> radii_;
+  Certificate cert_;
   double resolution_, cap_;
-  mutable std::vector<double> a_, b_, q_;
+  std::size_t n_;
+  mutable std::vector<double> a_, b_, q_, sweep_, bounds_;
+  mutable double floor_ = 1.0;
 };
 
 /// Plans from @p start to @p goal in the joint space bounded by @p limits: a straight line
 /// when it is free, else RRTConnect (or RRT*) within the time left, then shortcutting.
-/// Motions are checked with @p clearance and the joints' sweep @p radii (see
+/// States are checked with @p valid; motions with @p certificate (see
 /// SweptMotionValidator), or every `resolution` rad when the options say so.
 /// @return false when no path was found in time.
-bool solveJointSpace(const std::vector<JointLimits>& limits, const ClearanceFn& clearance,
-                     const std::vector<double>& radii, const std::vector<double>& start,
+bool solveJointSpace(const std::vector<JointLimits>& limits, const std::function<bool(const std::vector<double>&)>& valid,
+                     const Certificate& certificate, const std::vector<double>& start,
                      const std::vector<double>& goal, const PlanOptions& o, Clock::time_point t0,
                      std::vector<std::vector<double>>& path_out)
 {
@@ -219,15 +241,14 @@ bool solveJointSpace(const std::vector<JointLimits>& limits, const ClearanceFn& 
       [seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, seed); });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   std::vector<double> q(n);
-  si->setStateValidityChecker([&clearance, &q, n](const ob::State* s) {
+  si->setStateValidityChecker([&valid, &q, n](const ob::State* s) {
     const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
     q.assign(v, v + n);
-    return clearance(q, 0.0) >= 0.0;
+    return valid(q);
   });
   si->setStateValidityCheckingResolution(o.resolution / std::sqrt(extent2));
   if (o.swept_checks)
-    si->setMotionValidator(
-        std::make_shared<SweptMotionValidator>(si, clearance, radii, o.resolution, o.clearance_cap));
+    si->setMotionValidator(std::make_shared<SweptMotionValidator>(si, certificate, o.resolution, o.clearance_cap));
   si->setup();
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -330,10 +351,14 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
                 "the goal is in collision" + (c.empty() ? std::string() : ": " + c[0].first + " with " + c[0].second));
   }
 
-  const auto clearance = [this](const std::vector<double>& q, double cap) {
-    return world_.clearanceBound(arm_, q, cap);
+  Certificate cert;
+  for (auto& c : world_.sweepChannels(arm_))
+    cert.radii.push_back(std::move(c.radii));
+  cert.clearance = [this](const std::vector<double>& q, std::vector<double>& bounds) {
+    return world_.channelClearances(arm_, q, bounds);
   };
-  if (!solveJointSpace(model.limits(), clearance, world_.sweepRadii(arm_), start, goal, o, t0, r.path))
+  if (!solveJointSpace(model.limits(), [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); },
+                       cert, start, goal, o, t0, r.path))
     return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
   r.trajectory = timeParameterize(r.path, o.acceleration, o.sample_period);
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " waypoints");
@@ -359,12 +384,8 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
       return false;
     in_roots.push_back(world_.armBase(arm_).inverse() * goal);
   }
-  Eigen::Matrix<double, 6, 1> weights;
-  const double w_rot = o.orientation ? 0.3 : 0.0;
-  weights << 1, 1, 1, w_rot, w_rot, w_rot;
-  KDL::ChainIkSolverPos_LMA solver(model.chain(), weights, 1e-7, 300);
+  const double w_rot = o.orientation ? 0.3 : 0.0;  // [m/rad]
   std::mt19937_64 rng(o.seed);
-  KDL::JntArray seed(static_cast<unsigned>(n)), sol(static_cast<unsigned>(n));
   int found = 0;
   double best = std::numeric_limits<double>::infinity();
   const int n_goals = static_cast<int>(in_roots.size());
@@ -374,25 +395,16 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
     const bool from_reference = attempt < n_goals;
     const Eigen::Isometry3d& in_root = in_roots[static_cast<std::size_t>(attempt % n_goals)];
     const std::vector<double> start = from_reference ? reference : model.randomConfiguration(rng);
-    for (std::size_t j = 0; j < n; ++j)
-      seed(static_cast<unsigned>(j)) = start[j];
     Eigen::Isometry3d target = in_root;
     if (o.orientation && o.free_roll && !from_reference)
       target.linear() =
           target.linear() *
           Eigen::AngleAxisd(std::uniform_real_distribution<double>(-M_PI, M_PI)(rng), o.roll_axis).toRotationMatrix();
-    KDL::Frame f;
-    for (int r = 0; r < 3; ++r)
-    {
-      f.p[r] = target.translation()[r];
-      for (int c = 0; c < 3; ++c)
-        f.M(r, c) = target.linear()(r, c);
-    }
-    solver.CartToJnt(seed, f, sol);  // its code is not final: the reached pose is checked below
-    std::vector<double> q(n);
+    std::vector<double> q;
+    model.localIk(start, target, w_rot, q);  // not final: the reached pose is checked below
     for (std::size_t j = 0; j < n; ++j)
     {
-      double v = sol(static_cast<unsigned>(j));
+      double& v = q[j];
       const auto& l = model.limits()[j];
       // Revolute joints: the equivalent angle within the limits, if there is one.
       if (!l.continuous)
@@ -404,7 +416,6 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
       }
       else
         v = std::remainder(v, 2 * M_PI);
-      q[j] = v;
     }
     if (!model.withinLimits(q, 1e-9))
       continue;
@@ -521,10 +532,10 @@ CompositePlanner::CompositePlanner(CollisionWorld& world, std::vector<int> arms)
 
 bool CompositePlanner::valid(const std::vector<double>& x) const
 {
-  return clearance(x, 0.0) >= 0.0;
+  return clearance(x, nullptr) >= 0.0;
 }
 
-double CompositePlanner::clearance(const std::vector<double>& x, double cap) const
+double CompositePlanner::clearance(const std::vector<double>& x, std::vector<double>* bounds) const
 {
   std::size_t k = 0;
   std::vector<std::vector<double>> qs;
@@ -536,12 +547,64 @@ double CompositePlanner::clearance(const std::vector<double>& x, double cap) con
   }
   for (std::size_t i = 0; i < arms_.size(); ++i)
     world_.setConfiguration(arms_[i], qs[i]);
-  // Two arms that both move come closer by at most the sum of their sweeps, and the
-  // validator bounds the motion by the sum over every arm: each arm's clearance is safe.
-  double least = cap;
-  for (std::size_t i = 0; i < arms_.size() && least >= 0.0; ++i)
-    least = std::min(least, world_.clearanceBound(arms_[i], qs[i], least));
+  if (!bounds)
+  {
+    for (std::size_t i = 0; i < arms_.size(); ++i)
+      if (world_.inCollision(arms_[i], qs[i]))
+        return -1.0;
+    return 0.0;
+  }
+  // Each arm's channels in turn, in the order of channels().
+  double least = std::numeric_limits<double>::infinity();
+  std::size_t c = 0;
+  std::vector<double> part;
+  for (std::size_t i = 0; i < arms_.size(); ++i)
+  {
+    const std::size_t m = channel_counts_.at(i);
+    part.assign(bounds->begin() + static_cast<long>(c), bounds->begin() + static_cast<long>(c + m));
+    const double v = world_.channelClearances(arms_[i], qs[i], part);
+    if (v < 0.0)
+      return -1.0;
+    std::copy(part.begin(), part.end(), bounds->begin() + static_cast<long>(c));
+    least = std::min(least, v);
+    c += m;
+  }
   return least;
+}
+
+std::vector<std::vector<double>> CompositePlanner::channels() const
+{
+  // Arm i's channels over the composite coordinates. A channel against the world also
+  // sees the other arms move: their sweep is added (two arms that both move come closer
+  // by at most the sum of their sweeps).
+  std::vector<std::size_t> offsets;
+  std::size_t n = 0;
+  for (int a : arms_)
+  {
+    offsets.push_back(n);
+    n += world_.armModel(a).dof();
+  }
+  std::vector<std::vector<double>> out;
+  channel_counts_.clear();
+  for (std::size_t i = 0; i < arms_.size(); ++i)
+  {
+    const auto chans = world_.sweepChannels(arms_[i]);
+    channel_counts_.push_back(chans.size());
+    for (const auto& ch : chans)
+    {
+      std::vector<double> r(n, 0.0);
+      std::copy(ch.radii.begin(), ch.radii.end(), r.begin() + static_cast<long>(offsets[i]));
+      if (ch.world)
+        for (std::size_t k = 0; k < arms_.size(); ++k)
+          if (k != i)
+          {
+            const auto other = world_.sweepRadii(arms_[k]);
+            std::copy(other.begin(), other.end(), r.begin() + static_cast<long>(offsets[k]));
+          }
+      out.push_back(std::move(r));
+    }
+  }
+  return out;
 }
 
 PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::vector<double>& goal,
@@ -573,14 +636,11 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
   std::vector<JointLimits> limits;
   for (int a : arms_)
     limits.insert(limits.end(), world_.armModel(a).limits().begin(), world_.armModel(a).limits().end());
-  std::vector<double> radii;
-  for (int a : arms_)
-  {
-    const auto ra = world_.sweepRadii(a);
-    radii.insert(radii.end(), ra.begin(), ra.end());
-  }
-  const auto clear = [this](const std::vector<double>& x, double cap) { return clearance(x, cap); };
-  if (!solveJointSpace(limits, clear, radii, start, goal, o, t0, r.path))
+  Certificate cert;
+  cert.radii = channels();
+  cert.clearance = [this](const std::vector<double>& x, std::vector<double>& bounds) { return clearance(x, &bounds); };
+  if (!solveJointSpace(limits, [this](const std::vector<double>& x) { return valid(x); }, cert, start, goal, o, t0,
+                       r.path))
     return done(PlanCode::TIMED_OUT, "no composite path within " + std::to_string(o.time_limit) + " s");
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " composite waypoints");
 }
