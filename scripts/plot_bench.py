@@ -16,8 +16,10 @@ def main(csv_path, png_path):
         print(f"plot_bench: no chain rows in {csv_path}", file=sys.stderr)
         return 1
     fig, ax = plt.subplots(figsize=(6, 4))
-    for planner, style in (("ssg", "o-"), ("centralized", "s--")):
+    for planner, style in (("ssg", "o-"), ("centralized", "s--"), ("centralized-discrete", "^:")):
         pts = sorted((int(r["arms"]), float(r["median_ms"]), float(r["success"])) for r in rows if r["planner"] == planner)
+        if not pts:
+            continue
         ax.plot([p[0] for p in pts], [p[1] for p in pts], style, label=planner)
         for n, t, ok in pts:
             if ok < 1.0:

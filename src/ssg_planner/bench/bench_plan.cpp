@@ -1,13 +1,16 @@
 // Benchmark of the handoff planner: for each scene, planning time (median, 95th
 // percentile) and success over seeds, end to end (sequence, meet points, every leg's
 // motion, simplification and timing). Fixed seeds 1..N.
-// The centralised baseline (every leg in the composite joint space of the sequence's
-// arms) runs side by side on the same seeds. --chains also plans along rows of 2..8
-// planar 3-DOF arms (links 0.3 0.3 0.15 m, 0.9 m apart), object at one end, goal at
-// the other.
+// The centralised baseline (every motion in the composite joint space of the
+// sequence's arms, giver and receiver moving to each handoff together; the same
+// certified motion checks as SSG) runs side by side on the same seeds; with --discrete
+// also the same baseline with OMPL's discrete motion checks (every 0.005 rad), as it
+// is usually set up. --chains also plans along rows of 2..8 planar 3-DOF arms (links
+// 0.3 0.3 0.15 m, 0.9 m apart), object at one end, goal at the other.
 // Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX --chain-seeds N --robots-dir DIR]
-//                   [--csv OUT.csv] [--legs] SCENE.yaml...
-// --legs: after each scene task, where the SSG planner's time goes (IK, meet points, each leg).
+//                   [--csv OUT.csv] [--legs] [--discrete] SCENE.yaml...
+// --legs: after each scene task, where the SSG planner's time goes (IK, meet points, each
+// leg) and how long the plan takes to run.
 // For tuning: --no-baseline (SSG only), --cap M and --range RAD (PlanOptions::clearance_cap, range).
 #include <algorithm>
 #include <chrono>
@@ -36,7 +39,7 @@ double percentile(std::vector<double> v, double p)
 
 struct Stats
 {
-  std::vector<double> total, mp, motion, ik;
+  std::vector<double> total, mp, motion, ik, duration;
   /// per leg of the plan, in order ("arm purpose"): planning times of the successful runs
   std::vector<std::pair<std::string, std::vector<double>>> legs;
   int ok = 0, runs = 0;
@@ -48,7 +51,8 @@ struct Tuning
   double clearance_cap = 0.0, range = 0.0;
 } tuning;
 
-Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool centralized)
+Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool centralized,
+          bool discrete = false)
 {
   ssg::ManipulationPlanner planner(world);
   Stats st;
@@ -58,6 +62,7 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
     o.motion.seed = static_cast<std::uint64_t>(s);
     o.motion.time_limit = time_limit;
     o.centralized = centralized;
+    o.motion.swept_checks = !discrete;
     if (tuning.clearance_cap > 0.0)
       o.motion.clearance_cap = tuning.clearance_cap;
     if (tuning.range > 0.0)
@@ -68,6 +73,8 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
     st.mp.push_back(tp.t_meet_points);
     st.motion.push_back(tp.t_motion);
     st.ik.push_back(tp.t_ik);
+    if (tp.ok() && !tp.legs.empty())
+      st.duration.push_back(tp.legs.back().start_time + tp.legs.back().trajectory.duration());
     if (tp.ok())
       for (std::size_t k = 0; k < tp.legs.size(); ++k)
       {
@@ -130,8 +137,9 @@ void stateChecks(const ssg::World& world, double cap)
 /// Where the time of one task goes: IK, meet points and each leg's motion (medians).
 void breakdown(const std::string& scene, const std::string& task, const Stats& st)
 {
-  std::printf("\n%s %s, ssg, medians over %d seeds: IK %.2f ms, meet points %.2f ms; legs:", scene.c_str(),
-              task.c_str(), st.runs, percentile(st.ik, 0.5), percentile(st.mp, 0.5));
+  std::printf("\n%s %s, ssg, medians over %d seeds: the plan runs %.1f s; IK %.2f ms, meet points %.2f ms; legs:",
+              scene.c_str(), task.c_str(), st.runs, percentile(st.duration, 0.5), percentile(st.ik, 0.5),
+              percentile(st.mp, 0.5));
   for (const auto& [name, t] : st.legs)
     std::printf(" %s %.2f (p95 %.2f, %zu runs);", name.c_str(), percentile(t, 0.5), percentile(t, 0.95), t.size());
   std::printf("\n\n");
@@ -168,7 +176,7 @@ int main(int argc, char** argv)
 int benchMain(int argc, char** argv)
 {
   int seeds = 50, chains = 0, chain_seeds = 10;
-  bool legs = false, baseline = true;
+  bool legs = false, baseline = true, discrete = false;
   double time_limit = 5.0;
   std::string robots_dir, csv_path;
   std::vector<std::string> scenes;
@@ -189,6 +197,8 @@ int benchMain(int argc, char** argv)
       legs = true;
     else if (a == "--no-baseline")
       baseline = false;
+    else if (a == "--discrete")
+      discrete = true;
     else if (a == "--cap" && i + 1 < argc)
       tuning.clearance_cap = std::stod(argv[++i]);
     else if (a == "--range" && i + 1 < argc)
@@ -217,7 +227,12 @@ int benchMain(int argc, char** argv)
       const Stats st = run(world, task, seeds, time_limit, false);
       row(world.scene().name, task.name, "ssg", st, csv, arms);
       if (baseline)
+      {
         row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, arms);
+        if (discrete)
+          row(world.scene().name, task.name, "centralized-discrete",
+              run(world, task, seeds, time_limit, true, true), csv, arms);
+      }
       if (legs)
         breakdown(world.scene().name, task.name, st);
     }
@@ -236,6 +251,9 @@ int benchMain(int argc, char** argv)
       const auto& task = world.scene().tasks.at(0);
       row(world.scene().name, task.name, "ssg", run(world, task, chain_seeds, time_limit, false), csv, n);
       row(world.scene().name, task.name, "centralized", run(world, task, chain_seeds, time_limit, true), csv, n);
+      if (discrete)
+        row(world.scene().name, task.name, "centralized-discrete",
+            run(world, task, chain_seeds, time_limit, true, true), csv, n);
     }
   }
   if (csv)

@@ -186,6 +186,70 @@ TEST(Manipulation, MovoHandoffOverOneHundredSeeds)
   EXPECT_GE(ok, 98);
 }
 
+TEST(Manipulation, CentralizedBaselineMovesGiverAndReceiverTogether)
+{
+  const ssg::World world = load("movo_two_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    o.motion.time_limit = 5.0;
+    o.centralized = true;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    const ssg::Leg *give = nullptr, *take = nullptr;
+    for (const auto& leg : tp.legs)
+    {
+      if (leg.purpose == "to meet point")
+        give = &leg;
+      if (leg.purpose == "receive")
+        take = &leg;
+    }
+    ASSERT_TRUE(give && take);
+    // One composite motion: one start, one clock.
+    EXPECT_EQ(give->start_time, take->start_time);
+    ASSERT_EQ(give->trajectory.t, take->trajectory.t);
+    // Replayed together, point by point and halfway between, the two arms (the giver
+    // holding the object) touch nothing they may not; at the end the object is at the
+    // meet point.
+    ssg::ManipulationPlanner replay(world);
+    ssg::CollisionWorld& cw = replay.collisionWorld();
+    const int ga = replay.collisionArm(give->arm), ta = replay.collisionArm(take->arm);
+    cw.removeObject(tp.object);
+    cw.attach(ga, tp.object, world.scene().object(tp.object)->shape, give->grasp);
+    for (const auto& g : cw.gripperOwners(ga))
+      cw.allow(g, "object/" + tp.object);
+    cw.allowGrippers(ga, ta);
+    for (const auto& g : cw.gripperOwners(ta))
+      cw.allow(g, "object/" + tp.object);  // the receiver closes on it at the end
+    const auto& qa = give->trajectory.q;
+    const auto& qb = take->trajectory.q;
+    for (std::size_t k = 0; k < qa.size(); ++k)
+      for (const double f : {0.0, 0.5})
+      {
+        if (k + 1 == qa.size() && f > 0.0)
+          continue;
+        auto mix = [&](const std::vector<std::vector<double>>& q) {
+          auto x = q[k];
+          if (f > 0.0)
+            for (std::size_t j = 0; j < x.size(); ++j)
+              x[j] += f * (q[k + 1][j] - q[k][j]);
+          return x;
+        };
+        cw.setConfiguration(ga, mix(qa));
+        cw.setConfiguration(ta, mix(qb));
+        ASSERT_FALSE(cw.inCollision(ga, cw.configuration(ga))) << "point " << k << " + " << f;
+        ASSERT_FALSE(cw.inCollision(ta, cw.configuration(ta))) << "point " << k << " + " << f;
+      }
+    ASSERT_EQ(tp.meet_points.size(), 1u);
+    const Eigen::Isometry3d object = cw.toolPose(ga, qa.back()) * give->grasp;
+    EXPECT_LT((object.translation() - tp.meet_points[0]).norm(), 0.01);
+  }
+}
+
 TEST(Manipulation, SixArmRingFollowsTheGraph)
 {
   const ssg::World world = load("planar_6arm");

@@ -122,8 +122,13 @@ private:
   const CollisionWorld& world_;
   int arm_;
 };
+/// Times a joint path (ArmPlanner::timeParameterize) for joints with @p limits.
+Trajectory timePath(const std::vector<std::vector<double>>& path, const std::vector<std::string>& joint_names,
+                    const std::vector<JointLimits>& limits, double acceleration, double period);
+
 /// The centralised baseline: several arms planned together in their composite joint
 /// space, with the same collision checker (for the benchmark and `--baseline centralized`).
+/// The result's path and trajectory hold every arm's joints, in the order of the arms.
 class CompositePlanner
 {
 public:

@@ -76,9 +76,11 @@ struct ManipulationOptions
 {
   PlanOptions motion;
   HandoffOptions handoff;  ///< candidates, clearance, tolerances (the geometry comes from the grasps)
-  /// The centralised baseline: every leg planned in the composite joint space of all the
-  /// arms of the sequence (the others must end where they started). For benchmarking:
-  /// a leg then records only its own arm's motion.
+  /// The centralised baseline: every motion planned in the composite joint space of all
+  /// the arms of the sequence, the arms without a goal ending where they started; at
+  /// each handoff the giver and the receiver move to it together, in one query. The
+  /// grasp, lift, meet-point and place configurations are the same as SSG's. Each leg
+  /// records its own arm's part of the composite trajectory.
   bool centralized = false;
 };
 

@@ -228,7 +228,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       cw.allow(g, owner, on);
   };
   auto addLeg = [&](std::size_t a, Leg::Kind kind, const std::string& purpose, const PlanResult& r,
-                    const Eigen::Isometry3d& grasp) {
+                    const Eigen::Isometry3d& grasp, bool advance = true) {
     Leg leg;
     leg.arm = static_cast<int>(a);
     leg.kind = kind;
@@ -237,43 +237,75 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     leg.start_time = time;
     leg.trajectory = r.trajectory;
     leg.planning_ms = 1e3 * r.planning_time;
-    time += r.trajectory.duration();
+    if (advance)
+      time += r.trajectory.duration();
     tp.legs.push_back(std::move(leg));
     cw.setConfiguration(collision_arm_[a], r.path.back());
   };
-  auto move = [&](std::size_t a, const std::vector<double>& goal_q, PlanResult& r) {
+  // Plans arms from where they are to goal configurations. SSG moves one arm at a time,
+  // alone. The centralised baseline plans the sequence's arms in their composite joint
+  // space (those without a goal end where they start) and hands each moving arm its
+  // part of the composite path and trajectory (one clock for all).
+  struct Motion
+  {
+    std::size_t arm;
+    std::vector<double> goal;
+    PlanResult result;
+  };
+  auto moveAll = [&](std::vector<Motion>& motions, PlanResult& r) {
     const auto tm = Clock::now();
     PlanOptions o = opt.motion;
     o.seed = opt.motion.seed * 31 + tp.legs.size();
-    const ArmPlanner single(cw, collision_arm_[a]);
     if (!opt.centralized || tp.sequence.size() < 2)
-      r = single.plan(cw.configuration(collision_arm_[a]), goal_q, o);
+    {
+      const ArmPlanner single(cw, collision_arm_[motions.at(0).arm]);
+      r = single.plan(cw.configuration(collision_arm_[motions[0].arm]), motions[0].goal, o);
+      motions[0].result = r;
+    }
     else
     {
       std::vector<int> arms;
       std::vector<double> start, goal;
-      std::size_t offset = 0, at = 0;
+      std::vector<std::size_t> offsets(motions.size(), 0);
+      std::size_t offset = 0;
       for (int n : tp.sequence)
       {
         const int c = collision_arm_[n];
         const auto& q_now = cw.configuration(c);
-        if (static_cast<std::size_t>(n) == a)
-          at = offset;
+        const std::vector<double>* q_goal = &q_now;
+        for (std::size_t k = 0; k < motions.size(); ++k)
+          if (motions[k].arm == static_cast<std::size_t>(n))
+          {
+            offsets[k] = offset;
+            q_goal = &motions[k].goal;
+          }
         arms.push_back(c);
         start.insert(start.end(), q_now.begin(), q_now.end());
-        const auto& q_goal = static_cast<std::size_t>(n) == a ? goal_q : q_now;
-        goal.insert(goal.end(), q_goal.begin(), q_goal.end());
+        goal.insert(goal.end(), q_goal->begin(), q_goal->end());
         offset += q_now.size();
       }
       r = CompositePlanner(cw, arms).plan(start, goal, o);
-      for (auto& x : r.path)
-        x = std::vector<double>(x.begin() + static_cast<long>(at),
-                                x.begin() + static_cast<long>(at + goal_q.size()));
-      if (r.ok())
-        r.trajectory = single.timeParameterize(r.path, o.acceleration, o.sample_period);
+      for (std::size_t k = 0; k < motions.size() && r.ok(); ++k)
+      {
+        const auto from = static_cast<long>(offsets[k]), to = static_cast<long>(offsets[k] + motions[k].goal.size());
+        PlanResult& part = motions[k].result;
+        part = r;
+        part.trajectory.joint_names = world_.arms()[motions[k].arm].chain->jointNames();
+        for (auto& x : part.path)
+          x = std::vector<double>(x.begin() + from, x.begin() + to);
+        for (auto& x : part.trajectory.q)
+          x = std::vector<double>(x.begin() + from, x.begin() + to);
+      }
     }
     t_motion += ms(tm, Clock::now());
     return r.ok();
+  };
+  auto move = [&](std::size_t a, const std::vector<double>& goal_q, PlanResult& r) {
+    std::vector<Motion> one{{a, goal_q, {}}};
+    const bool ok = moveAll(one, r);
+    if (ok)
+      r = one[0].result;
+    return ok;
   };
   // The tool poses that hold the object at object_pose with the tool at tool_in_object,
   // the object upright or upside down.
@@ -409,7 +441,22 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     {
       const bool receiver_first = cw.inCollision(ca, sol.giver_q);
       bool moved = true;
-      for (int step = 0; step < 2 && moved; ++step)
+      if (opt.centralized)
+      {
+        // Both arms to the handoff at once, in the composite space.
+        std::vector<Motion> both{{a, sol.giver_q, {}}, {b, sol.receiver_q, {}}};
+        if ((moved = moveAll(both, r)))
+        {
+          addLeg(a, Leg::TRANSFER, "to meet point", both[0].result, holding, false);
+          addLeg(b, Leg::TRANSIT, "receive", both[1].result, Eigen::Isometry3d::Identity());
+        }
+        else
+        {
+          failure = world_.arms()[a].id + " and " + world_.arms()[b].id + " to the handoff: " + r.message;
+          code = fromPlan(r.code);
+        }
+      }
+      for (int step = 0; step < 2 && moved && !opt.centralized; ++step)
       {
         const bool giver_now = (step == 0) != receiver_first;
         if (giver_now && (moved = move(a, sol.giver_q, r)))

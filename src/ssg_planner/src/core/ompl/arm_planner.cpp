@@ -91,7 +91,7 @@ struct Certificate
 /// channel c has clearance d_c clears the stretch of the move within min_c d_c / D_c of
 /// it. Where that is too small to be worth it, states are checked every `resolution`
 /// rad of joint motion, as OMPL's discrete validator does; the move is walked from both
-/// ends.
+/// ends, after plain tests at its middle and quarters (most moves that fail, fail there).
 class SweptMotionValidator : public ob::MotionValidator
 {
 public:
@@ -114,6 +114,10 @@ public:
   {
     if (!setup(s1, s2))
       return count(step(b_, 0.0) >= 0.0);
+    // Most moves that fail, fail in the middle: look there first (plain yes/no tests).
+    for (const double t : {0.5, 0.25, 0.75})
+      if (std::min(t, 1.0 - t) * len_ > resolution_ && step(at(t), 0.0) < 0.0)
+        return count(false);
     double lo = 0.0, hi = 1.0;
     double step_hi = step(b_, 1.0);
     if (step_hi < 0.0)
@@ -178,6 +182,7 @@ private:
         sweep_[c] += cert_.radii[c][j] * std::abs(b_[j] - a_[j]);
     }
     const double len = std::sqrt(len2);
+    len_ = len;
     floor_ = len > 0.0 ? resolution_ / len : 1.0;
     return len > 1e-12;
   }
@@ -210,7 +215,7 @@ private:
   double resolution_, cap_;
   std::size_t n_;
   mutable std::vector<double> a_, b_, q_, sweep_, bounds_;
-  mutable double floor_ = 1.0;
+  mutable double floor_ = 1.0, len_ = 0.0;  // the move's length [rad]
 };
 
 /// Plans from @p start to @p goal in the joint space bounded by @p limits: a straight line
@@ -468,8 +473,14 @@ Trajectory ArmPlanner::timeParameterize(const std::vector<std::vector<double>>& 
                                         double period) const
 {
   const ArmModel& model = world_.armModel(arm_);
+  return timePath(path, model.jointNames(), model.limits(), acceleration, period);
+}
+
+Trajectory timePath(const std::vector<std::vector<double>>& path, const std::vector<std::string>& joint_names,
+                    const std::vector<JointLimits>& limits, double acceleration, double period)
+{
   Trajectory tr;
-  tr.joint_names = model.jointNames();
+  tr.joint_names = joint_names;
   if (path.empty())
     return tr;
   tr.t.push_back(0.0);
@@ -486,7 +497,7 @@ Trajectory ArmPlanner::timeParameterize(const std::vector<std::vector<double>>& 
       const double d = std::abs(b[j] - a[j]);
       if (d < 1e-12)
         continue;
-      const double vmax = model.limits()[j].velocity > 0 ? model.limits()[j].velocity : 1.0;
+      const double vmax = limits[j].velocity > 0 ? limits[j].velocity : 1.0;
       v = std::min(v, vmax / d);
       acc = std::min(acc, acceleration / d);
     }
@@ -642,6 +653,10 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
   if (!solveJointSpace(limits, [this](const std::vector<double>& x) { return valid(x); }, cert, start, goal, o, t0,
                        r.path))
     return done(PlanCode::TIMED_OUT, "no composite path within " + std::to_string(o.time_limit) + " s");
+  std::vector<std::string> names;
+  for (int a : arms_)
+    names.insert(names.end(), world_.armModel(a).jointNames().begin(), world_.armModel(a).jointNames().end());
+  r.trajectory = timePath(r.path, names, limits, o.acceleration, o.sample_period);
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " composite waypoints");
 }
 }  // namespace ssg
