@@ -39,7 +39,7 @@ double percentile(std::vector<double> v, double p)
 
 struct Stats
 {
-  std::vector<double> total, mp, motion, ik, duration;
+  std::vector<double> total, mp, motion, ik, duration, rest;
   /// per leg of the plan, in order ("arm purpose"): planning times of the successful runs
   std::vector<std::pair<std::string, std::vector<double>>> legs;
   int ok = 0, runs = 0;
@@ -75,6 +75,13 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
     st.ik.push_back(tp.t_ik);
     if (tp.ok() && !tp.legs.empty())
       st.duration.push_back(tp.legs.back().start_time + tp.legs.back().trajectory.duration());
+    if (tp.ok())
+    {
+      double rest = tp.t_total - tp.t_ik - tp.t_meet_points;
+      for (const auto& leg : tp.legs)
+        rest -= leg.planning_ms;
+      st.rest.push_back(rest);
+    }
     if (tp.ok())
       for (std::size_t k = 0; k < tp.legs.size(); ++k)
       {
@@ -137,9 +144,10 @@ void stateChecks(const ssg::World& world, double cap)
 /// Where the time of one task goes: IK, meet points and each leg's motion (medians).
 void breakdown(const std::string& scene, const std::string& task, const Stats& st)
 {
-  std::printf("\n%s %s, ssg, medians over %d seeds: the plan runs %.1f s; IK %.2f ms, meet points %.2f ms; legs:",
+  std::printf("\n%s %s, ssg, medians over %d seeds: the plan runs %.1f s; IK %.2f ms, meet points %.2f ms, the rest "
+              "outside the legs' planners %.2f ms; legs:",
               scene.c_str(), task.c_str(), st.runs, percentile(st.duration, 0.5), percentile(st.ik, 0.5),
-              percentile(st.mp, 0.5));
+              percentile(st.mp, 0.5), percentile(st.rest, 0.5));
   for (const auto& [name, t] : st.legs)
     std::printf(" %s %.2f (p95 %.2f, %zu runs);", name.c_str(), percentile(t, 0.5), percentile(t, 0.95), t.size());
   std::printf("\n\n");

@@ -216,6 +216,7 @@ TEST(ArmPlanner, SweptMotionChecksAreSoundAndAgreeWithDenseChecks)
     ssg::PlanOptions o;
     o.time_limit = 0.0;
     const bool swept = planner.plan(a, b, o).ok();
+    EXPECT_EQ(planner.straightFree(a, b, o), swept) << "move " << n;
     o.swept_checks = false;
     const bool discrete = planner.plan(a, b, o).ok();
     ++moves;

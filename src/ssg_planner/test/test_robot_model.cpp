@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "ssg_core/robot_model.h"
 #include "test_helpers.h"
@@ -61,6 +62,48 @@ TEST(RobotModel, MovoStraightArmToolPoint)
     // The shoulder-lift axis sits 0.18125 m from the arm base (derived facts).
     EXPECT_NEAR(arm.jointFrames(zero)[1].translation().norm(), 0.18125, 1e-6);
   }
+}
+
+TEST(RobotModel, JacobianMatchesFiniteDifferencesAndLocalIkConverges)
+{
+  const auto robot = load("movo");
+  const auto arm = robot.arm("left_base_link", "left_ee_link");
+  std::mt19937_64 rng(5);
+  int converged = 0;
+  for (int n = 0; n < 50; ++n)
+  {
+    const auto q = arm.randomConfiguration(rng);
+    Eigen::Isometry3d tip;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+    arm.jacobian(q, tip, J);
+    ASSERT_EQ(J.cols(), 7);
+    EXPECT_TRUE(tip.isApprox(arm.forward(q), 1e-12));
+    for (int j = 0; j < 7; ++j)
+    {
+      auto qp = q, qm = q;
+      qp[j] += 1e-6;
+      qm[j] -= 1e-6;
+      const Eigen::Isometry3d fp = arm.forward(qp), fm = arm.forward(qm);
+      const Eigen::Vector3d v = (fp.translation() - fm.translation()) / 2e-6;
+      const Eigen::AngleAxisd turn(fp.linear() * fm.linear().transpose());
+      const Eigen::Vector3d w = turn.axis() * turn.angle() / 2e-6;
+      EXPECT_LT((J.col(j).head<3>() - v).norm(), 1e-6) << "joint " << j;
+      EXPECT_LT((J.col(j).tail<3>() - w).norm(), 1e-6) << "joint " << j;
+    }
+    // From a seed 0.2 rad away, one local solve reaches the pose.
+    auto seed = q;
+    for (double& v : seed)
+      v += std::uniform_real_distribution<double>(-0.2, 0.2)(rng);
+    std::vector<double> sol;
+    if (arm.localIk(seed, tip, 0.3, sol))
+    {
+      ++converged;
+      const Eigen::Isometry3d reached = arm.forward(sol);
+      EXPECT_LT((reached.translation() - tip.translation()).norm(), 1e-6);
+      EXPECT_LT(Eigen::AngleAxisd(reached.linear().transpose() * tip.linear()).angle(), 1e-5);
+    }
+  }
+  EXPECT_GE(converged, 45);
 }
 
 TEST(RobotModel, MovoArmMountsAndForwardPointingArms)

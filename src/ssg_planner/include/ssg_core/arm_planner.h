@@ -15,6 +15,8 @@
 
 namespace ssg
 {
+struct Certificate;
+
 /// A time-stamped joint trajectory of one arm.
 struct Trajectory
 {
@@ -113,12 +115,18 @@ public:
           const std::function<bool(const std::vector<double>&)>& accept = {}) const;
   /// True when @p q is within the limits and collision-free.
   bool valid(const std::vector<double>& q) const;
+  /// True when the straight joint-space move from @p start to @p goal is free (checked
+  /// as plan() checks motions).
+  bool straightFree(const std::vector<double>& start, const std::vector<double>& goal,
+                    const PlanOptions& options) const;
   /// Times a joint path: straight segments with a trapezoidal speed profile each,
   /// within the URDF velocity limits and @p acceleration, sampled every @p period.
   Trajectory timeParameterize(const std::vector<std::vector<double>>& path, double acceleration,
                               double period) const;
 
 private:
+  /// The certificate of this arm's motion checks.
+  Certificate certificate() const;
   const CollisionWorld& world_;
   int arm_;
 };

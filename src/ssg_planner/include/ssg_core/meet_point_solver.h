@@ -6,6 +6,7 @@
 /// frame [m], angles in rad.
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct HandoffOptions
   int candidates = 24;            ///< candidate points tried, best clearance first
   double min_clearance = 0.005;   ///< both arms' clearance from everything else, grippers aside [m]
   int feasible = 1;               ///< feasible candidates to find before taking the one with most clearance
+  /// With a preference (solveHandoff's @p prefer): feasible candidates to look through
+  /// for one it accepts.
+  int prefer_tries = 6;
   int ik_restarts = 10;           ///< random IK seeds per arm and candidate (the joint solve does the rest)
   double position_tolerance = 1e-3;  ///< [m]
   double angle_tolerance = 0.02;     ///< [rad]
@@ -63,7 +67,11 @@ std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, co
 
 /// Solves the handoff between @p giver and @p receiver, each starting from its
 /// configuration in @p world, trying @p candidates in order. Each arm is checked
-/// against the world with the other arm at its handoff configuration.
+/// against the world with the other arm at its handoff configuration. With @p prefer,
+/// the search goes on (up to options.prefer_tries feasible handoffs) until one that
+/// prefer() accepts, which then comes first (the world as solveHandoff found it, the
+/// grippers allowed to touch).
 Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::vector<Eigen::Vector3d>& candidates,
-                     const HandoffOptions& options);
+                     const HandoffOptions& options,
+                     const std::function<bool(const HandoffSolution&)>& prefer = {});
 }  // namespace ssg

@@ -422,7 +422,19 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
                                                 ho.candidates, planar(a) && planar(b));
     if (planar(a) || planar(b))
       ho.position_tolerance = 5e-3;
-    const Handoff h = solveHandoff(cw, ca, cb, candidates, ho);
+    // Of the feasible handoffs, one that both arms reach in a straight line is taken
+    // first when there is one (the giver with the receiver where it is, the receiver
+    // with the giver at the handoff): no search, and shorter motions.
+    const std::vector<double> qa_now = cw.configuration(ca), qb_now = cw.configuration(cb);
+    const auto straight = [&](const HandoffSolution& sol) {
+      if (!ArmPlanner(cw, ca).straightFree(qa_now, sol.giver_q, opt.motion))
+        return false;
+      cw.setConfiguration(ca, sol.giver_q);
+      const bool ok = ArmPlanner(cw, cb).straightFree(qb_now, sol.receiver_q, opt.motion);
+      cw.setConfiguration(ca, qa_now);
+      return ok;
+    };
+    const Handoff h = solveHandoff(cw, ca, cb, candidates, ho, straight);
     t_meet += ms(tm, Clock::now());
     if (!h.ok)
       return finish(TaskCode::NO_MEET_POINT, "no feasible handoff between " + world_.arms()[a].id + " and " +

@@ -53,48 +53,85 @@ struct Problem
   }
 };
 
+/// Each arm's tool pose and Jacobian in the world frame at x.
+struct Kinematics
+{
+  Eigen::Isometry3d ta, tb;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> ja, jb;
+  Kinematics(const Problem& p, const double* x)
+  {
+    std::vector<double> qa, qb;
+    p.split(x, qa, qb);
+    one(*p.world, p.giver, qa, ta, ja);
+    one(*p.world, p.receiver, qb, tb, jb);
+  }
+  static void one(const CollisionWorld& w, int arm, const std::vector<double>& q, Eigen::Isometry3d& t,
+                  Eigen::Matrix<double, 6, Eigen::Dynamic>& j)
+  {
+    w.armModel(arm).jacobian(q, t, j);
+    const Eigen::Isometry3d& base = w.armBase(arm);
+    t = base * t;
+    j.topRows<3>() = base.linear() * j.topRows<3>();
+    j.bottomRows<3>() = base.linear() * j.bottomRows<3>();
+  }
+};
+
+/// Problem::objective and its gradient, from the arms' Jacobians.
 double objectiveCb(unsigned n, const double* x, double* grad, void* data)
 {
   const auto* p = static_cast<const Problem*>(data);
-  const double f = p->objective(x);
-  if (grad)
+  if (!grad)
+    return p->objective(x);
+  const Kinematics k(*p, x);
+  const Eigen::Vector3d mid = 0.5 * (k.ta.translation() + k.tb.translation());
+  const Eigen::Vector3d e = mid - p->target;
+  const Eigen::Matrix3d rel = p->o.receiver_in_giver.linear();
+  const Eigen::Matrix3d D = k.tb.linear() - k.ta.linear() * rel;  // orientation residual
+  double f = e.squaredNorm() + (p->o.orientation ? 0.1 * D.squaredNorm() : 0.0);
+  auto skew = [](const Eigen::Vector3d& w) {
+    Eigen::Matrix3d m;
+    m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+    return m;
+  };
+  for (unsigned i = 0; i < n; ++i)
   {
-    std::vector<double> y(x, x + n);
-    for (unsigned i = 0; i < n; ++i)
+    const bool giver = i < p->na;
+    const auto col = giver ? k.ja.col(i) : k.jb.col(i - p->na);
+    // d mid = 0.5 v; a rotation w turns R into [w]x R.
+    double g = 2.0 * e.dot(0.5 * col.head<3>());
+    if (p->o.orientation)
     {
-      const double h = 1e-6;
-      y[i] = x[i] + h;
-      const double fp = p->objective(y.data());
-      y[i] = x[i] - h;
-      const double fm = p->objective(y.data());
-      y[i] = x[i];
-      grad[i] = (fp - fm) / (2 * h);
+      const Eigen::Matrix3d dR =
+          giver ? Eigen::Matrix3d(-skew(col.tail<3>()) * k.ta.linear() * rel) : Eigen::Matrix3d(skew(col.tail<3>()) * k.tb.linear());
+      g += 0.1 * 2.0 * (D.array() * dR.array()).sum();
     }
+    grad[i] = g + 2e-4 * (x[i] - p->x0[i]);
   }
+  for (std::size_t i = 0; i < p->x0.size(); ++i)
+    f += 1e-4 * (x[i] - p->x0[i]) * (x[i] - p->x0[i]);
   return f;
 }
 
+/// Problem::residual and its Jacobian: r = p_b - (p_a + R_a d).
 void constraintCb(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data)
 {
   const auto* p = static_cast<const Problem*>(data);
-  const Eigen::Vector3d r = p->residual(x);
-  for (unsigned k = 0; k < m; ++k)
-    result[k] = r[k];
+  const Kinematics k(*p, x);
+  const Eigen::Vector3d arm = k.ta.linear() * p->o.receiver_in_giver.translation();  // R_a d
+  const Eigen::Vector3d r = k.tb.translation() - (k.ta.translation() + arm);
+  for (unsigned c = 0; c < m; ++c)
+    result[c] = r[c];
   if (grad)
-  {
-    std::vector<double> y(x, x + n);
     for (unsigned i = 0; i < n; ++i)
     {
-      const double h = 1e-6;
-      y[i] = x[i] + h;
-      const Eigen::Vector3d rp = p->residual(y.data());
-      y[i] = x[i] - h;
-      const Eigen::Vector3d rm = p->residual(y.data());
-      y[i] = x[i];
-      for (unsigned k = 0; k < m; ++k)
-        grad[k * n + i] = (rp[k] - rm[k]) / (2 * h);
+      Eigen::Vector3d d;
+      if (i < p->na)
+        d = -(k.ja.col(i).head<3>() + k.ja.col(i).tail<3>().cross(arm));
+      else
+        d = k.jb.col(i - p->na).head<3>();
+      for (unsigned c = 0; c < m; ++c)
+        grad[c * n + i] = d[c];
     }
-  }
 }
 }  // namespace
 
@@ -147,7 +184,7 @@ std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, co
 }
 
 Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::vector<Eigen::Vector3d>& candidates,
-                     const HandoffOptions& o)
+                     const HandoffOptions& o, const std::function<bool(const HandoffSolution&)>& prefer)
 {
   Handoff h;
   // The two grippers may touch each other at a handoff (while solving it).
@@ -162,6 +199,7 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
   const Eigen::Vector3d axis_line =
       (world.toolPose(receiver, qb0).translation() - world.toolPose(giver, qa0).translation()).normalized();
   int found = 0;
+  bool first_preferred = false;
   for (const auto& p : candidates)
   {
     ++h.tried;
@@ -278,13 +316,20 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
       sol.travel += std::abs(qa[j] - qa0[j]);
     for (std::size_t j = 0; j < qb.size(); ++j)
       sol.travel += std::abs(qb[j] - qb0[j]);
+    const bool preferred = prefer && prefer(sol);
     h.solutions.push_back(std::move(sol));
     h.ok = true;
-    if (found >= o.feasible)
+    if (preferred)
+    {
+      std::rotate(h.solutions.begin(), h.solutions.end() - 1, h.solutions.end());
+      first_preferred = true;
+      break;
+    }
+    if (found >= (prefer ? std::max(o.feasible, o.prefer_tries) : o.feasible))
       break;
   }
   auto rank = [](const HandoffSolution& s) { return std::make_pair(-std::round(s.clearance * 100.0), s.travel); };
-  std::stable_sort(h.solutions.begin(), h.solutions.end(),
+  std::stable_sort(h.solutions.begin() + (first_preferred ? 1 : 0), h.solutions.end(),
                    [&](const HandoffSolution& x, const HandoffSolution& y) { return rank(x) < rank(y); });
   return h;
 }

@@ -211,6 +211,23 @@ Eigen::Isometry3d RobotModel::linkPose(const std::string& link, const std::map<s
   }
   return toEigen(f);
 }
+void ArmModel::jacobian(const std::vector<double>& q, Eigen::Isometry3d& tip,
+                        Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const
+{
+  const unsigned n = static_cast<unsigned>(dof());
+  if (q.size() != n)
+    throw ModelError("arm " + root_ + "->" + tip_ + ": expected " + std::to_string(n) + " joint values");
+  KDL::JntArray x(n);
+  for (unsigned j = 0; j < n; ++j)
+    x(j) = q[j];
+  KDL::Frame f;
+  KDL::ChainFkSolverPos_recursive(chain_).JntToCart(x, f);
+  tip = toEigen(f);
+  KDL::Jacobian jac(n);
+  KDL::ChainJntToJacSolver(chain_).JntToJac(x, jac);
+  J = jac.data;
+}
+
 bool ArmModel::localIk(const std::vector<double>& seed, const Eigen::Isometry3d& target, double rot_weight,
                        std::vector<double>& q, int max_iterations, int* iterations) const
 {

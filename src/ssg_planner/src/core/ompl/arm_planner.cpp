@@ -75,6 +75,8 @@ std::string vec(const std::vector<double>& q)
   return s + "]";
 }
 
+}  // namespace
+
 /// What certified motion checks need of the world, for states of n coordinates.
 struct Certificate
 {
@@ -86,88 +88,80 @@ struct Certificate
   std::function<double(const std::vector<double>&, std::vector<double>&)> clearance;
 };
 
-/// Motion checks with a certificate. A straight move by dq brings the two parts of a
-/// clearance channel c nearer by at most D_c = sum_j radii_cj |dq_j|, so a state whose
-/// channel c has clearance d_c clears the stretch of the move within min_c d_c / D_c of
-/// it. Where that is too small to be worth it, states are checked every `resolution`
-/// rad of joint motion, as OMPL's discrete validator does; the move is walked from both
-/// ends, after plain tests at its middle and quarters (most moves that fail, fail there).
-class SweptMotionValidator : public ob::MotionValidator
+namespace
+{
+
+/// Certified straight moves. A straight move by dq brings the two parts of a clearance
+/// channel c nearer by at most D_c = sum_j radii_cj |dq_j|, so a state whose channel c
+/// has clearance d_c clears the stretch of the move within min_c d_c / D_c of it. Where
+/// that is too small to be worth it, states are checked every `resolution` rad of joint
+/// motion, as OMPL's discrete validator does; the move is walked from both ends, after
+/// plain tests at its middle and quarters (most moves that fail, fail there).
+class StraightMove
 {
 public:
-  SweptMotionValidator(const ob::SpaceInformationPtr& si, const Certificate& certificate, double resolution,
-                       double cap)
-    : ob::MotionValidator(si)
-    , cert_(certificate)
+  StraightMove(Certificate certificate, std::size_t n, double resolution, double cap)
+    : cert_(std::move(certificate))
     , resolution_(resolution)
     , cap_(cap)
-    , n_(si->getStateDimension())
-    , a_(n_)
-    , b_(n_)
-    , q_(n_)
+    , n_(n)
+    , a_(n)
+    , b_(n)
+    , q_(n)
     , sweep_(cert_.radii.size())
     , bounds_(cert_.radii.size())
   {
   }
 
-  bool checkMotion(const ob::State* s1, const ob::State* s2) const override
+  /// True when the move from @p x to @p y (n values each) is free.
+  bool free(const double* x, const double* y) const
   {
-    if (!setup(s1, s2))
-      return count(step(b_, 0.0) >= 0.0);
-    // Most moves that fail, fail in the middle: look there first (plain yes/no tests).
+    if (!setup(x, y))
+      return step(b_, 0.0) >= 0.0;
     for (const double t : {0.5, 0.25, 0.75})
       if (std::min(t, 1.0 - t) * len_ > resolution_ && step(at(t), 0.0) < 0.0)
-        return count(false);
+        return false;
     double lo = 0.0, hi = 1.0;
     double step_hi = step(b_, 1.0);
     if (step_hi < 0.0)
-      return count(false);
+      return false;
     double step_lo = step(a_, 1.0);
     if (step_lo < 0.0)
-      return count(false);
+      return false;
     while (true)
     {
       if (lo + step_lo >= hi - step_hi)
-        return count(true);
+        return true;
       lo += step_lo;
       hi -= step_hi;
       if ((step_lo = step(at(lo), hi - lo)) < 0.0 || (step_hi = step(at(hi), hi - lo)) < 0.0)
-        return count(false);
+        return false;
     }
   }
 
-  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override
+  /// Walks the move from @p x: true when it is free; else false, with @p t the fraction
+  /// of it that was found free.
+  bool freeUntil(const double* x, const double* y, double& t) const
   {
-    bool ok = true;
-    double t = 0.0;
-    if (!setup(s1, s2))
-      ok = step(b_, 0.0) >= 0.0;
-    else
+    t = 0.0;
+    if (!setup(x, y))
+      return step(b_, 0.0) >= 0.0;
+    double c = std::max(step(a_, 1.0), floor_);
+    while (t < 1.0)
     {
-      double c = std::max(step(a_, 1.0), floor_);
-      while (ok && t < 1.0)
-      {
-        const double next = std::min(1.0, t + c);
-        c = step(next >= 1.0 ? b_ : at(next), 1.0 - next);
-        if (c < 0.0)
-          ok = false;
-        else
-          t = next;
-      }
+      const double next = std::min(1.0, t + c);
+      c = step(next >= 1.0 ? b_ : at(next), 1.0 - next);
+      if (c < 0.0)
+        return false;
+      t = next;
     }
-    if (!ok && last_valid.first)
-      si_->getStateSpace()->interpolate(s1, s2, t, last_valid.first);
-    if (!ok)
-      last_valid.second = t;
-    return count(ok);
+    return true;
   }
 
 private:
   /// Reads the two ends and each channel's sweep; false when they coincide.
-  bool setup(const ob::State* s1, const ob::State* s2) const
+  bool setup(const double* x, const double* y) const
   {
-    const double* x = s1->as<ob::RealVectorStateSpace::StateType>()->values;
-    const double* y = s2->as<ob::RealVectorStateSpace::StateType>()->values;
     double len2 = 0.0;
     for (std::size_t j = 0; j < n_; ++j)
     {
@@ -181,10 +175,9 @@ private:
       for (std::size_t j = 0; j < n_; ++j)
         sweep_[c] += cert_.radii[c][j] * std::abs(b_[j] - a_[j]);
     }
-    const double len = std::sqrt(len2);
-    len_ = len;
-    floor_ = len > 0.0 ? resolution_ / len : 1.0;
-    return len > 1e-12;
+    len_ = std::sqrt(len2);
+    floor_ = len_ > 0.0 ? resolution_ / len_ : 1.0;
+    return len_ > 1e-12;
   }
   /// The stretch of the move (a fraction of it) that the state @p q clears, looking
   /// @p left ahead, at least the floor; -1 when @p q is in collision.
@@ -206,29 +199,73 @@ private:
       q_[j] = a_[j] + t * (b_[j] - a_[j]);
     return q_;
   }
+  Certificate cert_;
+  double resolution_, cap_;
+  std::size_t n_;
+  mutable std::vector<double> a_, b_, q_, sweep_, bounds_;
+  mutable double floor_ = 1.0, len_ = 0.0;  // len_: the move's length [rad]
+};
+
+/// OMPL's motion checks by StraightMove.
+class SweptMotionValidator : public ob::MotionValidator
+{
+public:
+  SweptMotionValidator(const ob::SpaceInformationPtr& si, const Certificate& certificate, double resolution,
+                       double cap)
+    : ob::MotionValidator(si), move_(certificate, si->getStateDimension(), resolution, cap)
+  {
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override
+  {
+    return count(move_.free(values(s1), values(s2)));
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override
+  {
+    double t = 0.0;
+    const bool ok = move_.freeUntil(values(s1), values(s2), t);
+    if (!ok && last_valid.first)
+      si_->getStateSpace()->interpolate(s1, s2, t, last_valid.first);
+    if (!ok)
+      last_valid.second = t;
+    return count(ok);
+  }
+
+private:
+  static const double* values(const ob::State* s) { return s->as<ob::RealVectorStateSpace::StateType>()->values; }
   bool count(bool ok) const
   {
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
-  Certificate cert_;
-  double resolution_, cap_;
-  std::size_t n_;
-  mutable std::vector<double> a_, b_, q_, sweep_, bounds_;
-  mutable double floor_ = 1.0, len_ = 0.0;  // the move's length [rad]
+  StraightMove move_;
 };
 
 /// Plans from @p start to @p goal in the joint space bounded by @p limits: a straight line
-/// when it is free, else RRTConnect (or RRT*) within the time left, then shortcutting.
+/// when it is free (only that with @p straight_only), else RRTConnect (or RRT*) within
+/// the time left, then shortcutting.
 /// States are checked with @p valid; motions with @p certificate (see
 /// SweptMotionValidator), or every `resolution` rad when the options say so.
 /// @return false when no path was found in time.
 bool solveJointSpace(const std::vector<JointLimits>& limits, const std::function<bool(const std::vector<double>&)>& valid,
                      const Certificate& certificate, const std::vector<double>& start,
                      const std::vector<double>& goal, const PlanOptions& o, Clock::time_point t0,
-                     std::vector<std::vector<double>>& path_out)
+                     std::vector<std::vector<double>>& path_out, bool straight_only = false)
 {
   const std::size_t n = limits.size();
+  path_out.clear();
+  // A straight line is the best path when it is free (checked before any OMPL set-up).
+  if (o.swept_checks)
+  {
+    if (StraightMove(certificate, n, o.resolution, o.clearance_cap).free(start.data(), goal.data()))
+    {
+      path_out = {start, goal};
+      return true;
+    }
+    if (straight_only)
+      return false;
+  }
   auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
   ob::RealVectorBounds bounds(static_cast<unsigned>(n));
   double extent2 = 0.0;
@@ -264,13 +301,13 @@ bool solveJointSpace(const std::vector<JointLimits>& limits, const std::function
     g[j] = goal[j];
   }
   pdef->setStartAndGoalStates(s, g);
-  path_out.clear();
-  // A straight line is the best path when it is free.
-  if (si->checkMotion(s.get(), g.get()))
+  if (!o.swept_checks && si->checkMotion(s.get(), g.get()))
   {
     path_out = {start, goal};
     return true;
   }
+  if (straight_only)
+    return false;
   ob::PlannerPtr planner;
   if (o.planner == PlanOptions::RRT_STAR)
     planner = std::make_shared<Seeded<og::RRTstar>>(si, seed);
@@ -356,17 +393,34 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
                 "the goal is in collision" + (c.empty() ? std::string() : ": " + c[0].first + " with " + c[0].second));
   }
 
+  if (!solveJointSpace(model.limits(), [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); },
+                       certificate(), start, goal, o, t0, r.path))
+    return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
+  r.trajectory = timeParameterize(r.path, o.acceleration, o.sample_period);
+  return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " waypoints");
+}
+
+Certificate ArmPlanner::certificate() const
+{
   Certificate cert;
   for (auto& c : world_.sweepChannels(arm_))
     cert.radii.push_back(std::move(c.radii));
   cert.clearance = [this](const std::vector<double>& q, std::vector<double>& bounds) {
     return world_.channelClearances(arm_, q, bounds);
   };
-  if (!solveJointSpace(model.limits(), [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); },
-                       cert, start, goal, o, t0, r.path))
-    return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
-  r.trajectory = timeParameterize(r.path, o.acceleration, o.sample_period);
-  return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " waypoints");
+  return cert;
+}
+
+bool ArmPlanner::straightFree(const std::vector<double>& start, const std::vector<double>& goal,
+                              const PlanOptions& o) const
+{
+  const ArmModel& model = world_.armModel(arm_);
+  if (start.size() != model.dof() || goal.size() != model.dof() || !finite(start) || !finite(goal) ||
+      !model.withinLimits(start, 1e-6) || !model.withinLimits(goal, 1e-6))
+    return false;
+  std::vector<std::vector<double>> path;
+  return solveJointSpace(model.limits(), [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); },
+                         certificate(), start, goal, o, Clock::now(), path, true);
 }
 
 bool ArmPlanner::ik(const Eigen::Isometry3d& goal, const std::vector<double>& reference, const IkOptions& o,
