@@ -683,9 +683,26 @@ struct CollisionWorld::Impl
     auto own = [&](const Element& x, double& b) {
       return forEachOther(a, x.lo, x.hi, b, [&](const Element& y) { return pair(x, y, b); });
     };
-    for (const auto& e : arm.elements)
-      if (own(*e, slot(e->channel)))
+    // A segment's elements share a channel: their group's box is tested first.
+    for (const auto& g : arm.groups)
+    {
+      double& b = slot(arm.elements[g.begin]->channel);
+      if (g.end - g.begin == 1)
+      {
+        if (own(*arm.elements[g.begin], b))
+          return false;
+        continue;
+      }
+      if (forEachOther(a, g.lo, g.hi, b, [&](const Element& y) {
+            if (boxDistance2(g.lo, g.hi, y.lo, y.hi) > b * b)
+              return false;
+            for (std::size_t k = g.begin; k < g.end; ++k)
+              if (pair(*arm.elements[k], y, b))
+                return true;
+            return false;
+          }))
         return false;
+    }
     const int held_piece = arm.heldPiece();
     if (arm.held && own(*arm.held, slot(arm.channel(kWorld, held_piece))))
       return false;
