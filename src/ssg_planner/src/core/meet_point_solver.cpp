@@ -38,19 +38,6 @@ struct Problem
     tools(x, ta, tb);
     return tb.translation() - (ta * o.receiver_in_giver).translation();
   }
-  double objective(const double* x) const
-  {
-    Eigen::Isometry3d ta, tb;
-    tools(x, ta, tb);
-    const Eigen::Vector3d mid = 0.5 * (ta.translation() + tb.translation());
-    double f = (mid - target).squaredNorm();
-    if (o.orientation)
-      f += 0.1 * (tb.linear() - ta.linear() * o.receiver_in_giver.linear()).squaredNorm();
-    double reg = 0.0;
-    for (std::size_t i = 0; i < x0.size(); ++i)
-      reg += (x[i] - x0[i]) * (x[i] - x0[i]);
-    return f + 1e-4 * reg;
-  }
 };
 
 /// Each arm's tool pose and Jacobian in the world frame at x.
@@ -76,12 +63,11 @@ struct Kinematics
   }
 };
 
-/// Problem::objective and its gradient, from the arms' Jacobians.
+/// The objective: the grippers' midpoint at the target, the grippers face to face (with
+/// orientation), near the start; and its gradient, from the arms' Jacobians.
 double objectiveCb(unsigned n, const double* x, double* grad, void* data)
 {
   const auto* p = static_cast<const Problem*>(data);
-  if (!grad)
-    return p->objective(x);
   const Kinematics k(*p, x);
   const Eigen::Vector3d mid = 0.5 * (k.ta.translation() + k.tb.translation());
   const Eigen::Vector3d e = mid - p->target;
@@ -93,7 +79,9 @@ double objectiveCb(unsigned n, const double* x, double* grad, void* data)
     m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
     return m;
   };
-  for (unsigned i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < p->x0.size(); ++i)
+    f += 1e-4 * (x[i] - p->x0[i]) * (x[i] - p->x0[i]);
+  for (unsigned i = 0; i < n && grad; ++i)
   {
     const bool giver = i < p->na;
     const auto col = giver ? k.ja.col(i) : k.jb.col(i - p->na);
@@ -107,8 +95,6 @@ double objectiveCb(unsigned n, const double* x, double* grad, void* data)
     }
     grad[i] = g + 2e-4 * (x[i] - p->x0[i]);
   }
-  for (std::size_t i = 0; i < p->x0.size(); ++i)
-    f += 1e-4 * (x[i] - p->x0[i]) * (x[i] - p->x0[i]);
   return f;
 }
 
