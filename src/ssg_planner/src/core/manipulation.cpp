@@ -317,10 +317,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // IK for arm a holding the object at object_pose with its tool at tool_in_object
   // (or with the object upside down).
   auto solveTool = [&](std::size_t a, const Eigen::Isometry3d& object_pose, const Eigen::Isometry3d& tool_in_object,
-                       std::vector<double>& q) {
+                       std::vector<double>& q, const std::function<bool(const std::vector<double>&)>& accept = {}) {
     const auto tm = Clock::now();
     const ArmPlanner p(cw, collision_arm_[a]);
-    const bool found = p.ik(bothWays(object_pose, tool_in_object), cw.configuration(collision_arm_[a]), ikOptions(a), q);
+    const bool found =
+        p.ik(bothWays(object_pose, tool_in_object), cw.configuration(collision_arm_[a]), ikOptions(a), q, accept);
     t_motion += ms(tm, Clock::now());
     t_ik += ms(tm, Clock::now());
     return found;
@@ -363,33 +364,47 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   const std::size_t first = static_cast<std::size_t>(tp.sequence.front());
   std::vector<double> q;
   PlanResult r;
+  const int c_first = collision_arm_[first];
   allowGripper(first, true);
-  if (!solveTool(first, start_pose, toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX()), q))
-    return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[first].id + " cannot grasp " + object);
+  // A grasp from which the arm can lift the object off its support (checked with the
+  // object in the gripper, then put back).
+  const auto sup = supports(start_pose);
+  const bool lifts = !sup.empty() && !planar(first);
+  std::vector<double> q_up, lift_from;  // the lift found, and the grasp it lifts from
+  const auto liftable = [&](const std::vector<double>& q_grasp) {
+    const std::vector<double> q_now = cw.configuration(c_first);
+    cw.setConfiguration(c_first, q_grasp);
+    cw.attach(c_first, object, body->shape, cw.toolPose(c_first, q_grasp).inverse() * start_pose);
+    allowSupports(sup, true);
+    const bool up = above(first, q_grasp, q_up);
+    if (up)
+      lift_from = q_grasp;
+    allowSupports(sup, false);
+    cw.detach(c_first, true);  // back where it stands
+    allowGripper(first, true);  // the detach took the gripper's pairs back
+    cw.setConfiguration(c_first, q_now);
+    return up;
+  };
+  if (!solveTool(first, start_pose, toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX()), q,
+                 lifts ? std::function<bool(const std::vector<double>&)>(liftable) : nullptr))
+    return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[first].id + " cannot grasp " + object +
+                                                (lifts ? " and lift it" : ""));
   if (!move(first, q, r))
     return finish(fromPlan(r.code), world_.arms()[first].id + " pick: " + r.message);
   addLeg(first, Leg::TRANSIT, "pick", r, Eigen::Isometry3d::Identity());
-  const Eigen::Isometry3d grasp_first = cw.toolPose(collision_arm_[first], q).inverse() * start_pose;
-  cw.attach(collision_arm_[first], object, body->shape, grasp_first);
+  const Eigen::Isometry3d grasp_first = cw.toolPose(c_first, q).inverse() * start_pose;
+  cw.attach(c_first, object, body->shape, grasp_first);
   tp.events.push_back({GraspEvent::GRASP, static_cast<int>(first), time});
-  // Lift it off its support first.
+  // Lift it off its support first (to where the grasp's check found).
+  if (lifts)
   {
-    const auto sup = supports(start_pose);
-    std::vector<double> q_up;
-    if (!sup.empty() && !planar(first))
-    {
-      allowSupports(sup, true);
-      const auto tm = Clock::now();
-      const bool up = above(first, q, q_up);
-      t_motion += ms(tm, Clock::now());
-      t_ik += ms(tm, Clock::now());
-      if (!up)
-        return finish(TaskCode::NO_IK_SOLUTION, world_.arms()[first].id + " cannot lift " + object);
-      if (!move(first, q_up, r))
-        return finish(fromPlan(r.code), world_.arms()[first].id + " lift: " + r.message);
-      addLeg(first, Leg::TRANSFER, "lift", r, grasp_first);
-      allowSupports(sup, false);
-    }
+    allowSupports(sup, true);
+    if (lift_from != q && !above(first, q, q_up))
+      return finish(TaskCode::NO_IK_SOLUTION, world_.arms()[first].id + " cannot lift " + object);
+    if (!move(first, q_up, r))
+      return finish(fromPlan(r.code), world_.arms()[first].id + " lift: " + r.message);
+    addLeg(first, Leg::TRANSFER, "lift", r, grasp_first);
+    allowSupports(sup, false);
   }
 
   Eigen::Isometry3d holding = grasp_first;
