@@ -8,6 +8,8 @@
   <arg name="update_rate" default="10.0" doc="how often mobile bases are looked up in tf [Hz]"/>
   <arg name="obstacles_from_scene" default="true" doc="publish the scene's bodies on obstacles"/>
   <arg name="planner" default="true" doc="start the transfer planner (action plan_transfer)"/>
+  <arg name="remote_arm_planners" default="false"
+       doc="the transfer planner has each leg planned by the arm's planner node (launch/arm_planner.launch)"/>
 
   <node if="$(arg obstacles_from_scene)" pkg="ssg_planner" type="scene_obstacles_node" name="scene_obstacles"
         output="screen">
@@ -24,6 +26,7 @@
   <node if="$(arg planner)" pkg="ssg_planner" type="transfer_planner_node" name="transfer_planner" output="screen">
     <param name="scene" value="$(arg scene)"/>
     <param name="robots_dir" value="$(arg robots_dir)"/>
+    <param name="remote_arm_planners" value="$(arg remote_arm_planners)"/>
   </node>
 
   <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../config/ssg.rviz"/>

@@ -7,6 +7,7 @@ find_package(catkin REQUIRED COMPONENTS actionlib_msgs geometry_msgs message_gen
 add_message_files(FILES
   ArmNode.msg
   ArmSequence.msg
+  HeldObject.msg
   ManipulationLeg.msg
   ManipulationPlan.msg
   MeetPoint.msg

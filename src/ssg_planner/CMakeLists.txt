@@ -102,6 +102,8 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   catkin_add_gtest(test_conversions test/test_conversions.cpp)
   target_link_libraries(test_conversions ssg_ros gtest_main)
+  target_compile_definitions(test_conversions PRIVATE SSG_TOP="${SSG_TOP}"
+    SSG_TEST_RESOURCES="${CMAKE_CURRENT_SOURCE_DIR}/test/resources")
 
   # roslaunch_add_file_check needs the launch file inside a package; the top-level
   # launch/ files are run for real by the rostests below instead.
@@ -110,4 +112,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/dssg_launch.test)
   add_rostest(test/transfer_planner.test)
   add_rostest(test/arm_planner.test)
+  add_rostest(test/transfer_planner_remote.test)
 endif()

@@ -6,6 +6,7 @@
 
 #include "ssg_planner/conversions.h"
 #include "ssg_planner/markers.h"
+#include "test_helpers.h"
 
 namespace
 {
@@ -129,4 +130,72 @@ TEST(Conversions, PoseRoundTrip)
   std::string error;
   ASSERT_TRUE(ssg::fromMsg(ssg::toMsg(p), q, error));
   EXPECT_TRUE(q.isApprox(p, 1e-12));
+}
+
+TEST(Conversions, PlanningSceneGoesToTheArmPlannerAndBadScenesAreRefused)
+{
+  ssg::WorldOptions wo;
+  wo.cache_dir = ssg_test::tempDir() + "/reach";
+  const ssg::World world = ssg::World::load(ssg_test::scenesDir() + "/planar3dof_2arm.yaml", wo);
+  // The caller: r1 holds the puck and may touch r2's tool link; r2 stands elsewhere.
+  ssg::ManipulationPlanner caller(world);
+  ssg::CollisionWorld& cw = caller.collisionWorld();
+  const int r1 = caller.collisionArm(0), r2 = caller.collisionArm(1);
+  cw.setConfiguration(r2, {0.4, -0.3, 0.2});
+  Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
+  grasp.translation() = Eigen::Vector3d(0.01, 0.0, 0.0);
+  cw.attach(r1, "puck", world.scene().object("puck")->shape, grasp);
+  cw.allow("r1/tool_link", "r2/tool_link");
+  const auto req = ssg::toPlanArmMotion(world, caller, {0, 0, 0}, {0.1, 0.1, 0.1}, ssg::PlanOptions());
+  ASSERT_EQ(req.held.size(), 1u);
+  EXPECT_EQ(req.held[0].arm, "r1/arm");
+  EXPECT_TRUE(req.objects.empty());  // the one object is held
+  ASSERT_EQ(req.allowed_a.size(), cw.allowedBeyond(caller.builtAllowed()).size());
+  EXPECT_EQ(req.others.name.size(), 6u);
+
+  // The arm planner's side: the same scene, as built, then the request's.
+  ssg::ManipulationPlanner callee(world);
+  std::string error;
+  ASSERT_TRUE(ssg::applyPlanningScene(world, callee, req, error)) << error;
+  ssg::CollisionWorld& other = callee.collisionWorld();
+  ssg::Obstacle held;
+  ASSERT_TRUE(other.heldObject(callee.collisionArm(0), held));
+  EXPECT_EQ(held.id, "puck");
+  EXPECT_TRUE(held.pose.isApprox(grasp, 1e-12));
+  EXPECT_TRUE(other.allowed("r1/tool_link", "r2/tool_link"));
+  EXPECT_EQ(other.allowedBeyond(callee.builtAllowed()), cw.allowedBeyond(caller.builtAllowed()));
+  callee.restore();
+  EXPECT_FALSE(other.holding(callee.collisionArm(0)));
+  EXPECT_FALSE(other.allowed("r1/tool_link", "r2/tool_link"));
+
+  // Bad scenes name the field and leave the world as built.
+  auto bad = req;
+  bad.held[0].arm = "r9/arm";
+  EXPECT_FALSE(ssg::applyPlanningScene(world, callee, bad, error));
+  EXPECT_NE(error.find("held[0].arm"), std::string::npos) << error;
+  bad = req;
+  bad.held[0].object.id = "anvil";
+  EXPECT_FALSE(ssg::applyPlanningScene(world, callee, bad, error));
+  EXPECT_NE(error.find("held[0].object"), std::string::npos) << error;
+  bad = req;
+  bad.allowed_b.pop_back();
+  EXPECT_FALSE(ssg::applyPlanningScene(world, callee, bad, error));
+  EXPECT_NE(error.find("allowed_a and allowed_b"), std::string::npos) << error;
+  EXPECT_FALSE(other.holding(callee.collisionArm(0)));
+
+  // The answer back: the trajectory's points are the path.
+  ssg_msgs::PlanArmMotion::Response res;
+  res.result.val = ssg_msgs::ResultCode::SUCCESS;
+  res.trajectory.joint_names = {"r1/joint1", "r1/joint2", "r1/joint3"};
+  res.trajectory.points.resize(2);
+  res.trajectory.points[1].time_from_start = ros::Duration(0.5);
+  res.trajectory.points[0].positions = {0, 0, 0};
+  res.trajectory.points[1].positions = {0.1, 0.1, 0.1};
+  const ssg::PlanResult r = ssg::fromPlanArmMotion(res);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.trajectory.joint_names[0], "joint1");
+  ASSERT_EQ(r.path.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.trajectory.t[1], 0.5);
+  res.trajectory.points.clear();
+  EXPECT_FALSE(ssg::fromPlanArmMotion(res).ok());  // SUCCESS with nothing in it
 }

@@ -88,6 +88,11 @@ public:
   /// when @p keep_as_object).
   Eigen::Isometry3d detach(int arm, bool keep_as_object = true);
   bool holding(int arm) const;
+  /// What arm @p arm holds: the object's id and shape, and its pose in the tool frame.
+  /// @return false when it holds nothing.
+  bool heldObject(int arm, Obstacle& object_in_tool) const;
+  /// The free objects (not held) where they are.
+  std::vector<Obstacle> objects() const;
 
   /// Allows (or forbids again) contacts between two owners, e.g. a gripper link and
   /// "object/<id>" while it grasps.
@@ -100,6 +105,8 @@ public:
   };
   AllowedSnapshot allowedSnapshot() const;
   void restoreAllowed(const AllowedSnapshot& snapshot);
+  /// The pairs allowed now that @p snapshot did not allow, as owner names.
+  std::vector<std::pair<std::string, std::string>> allowedBeyond(const AllowedSnapshot& snapshot) const;
   /// Allows the grippers of arms @p a and @p b to touch (at a handoff). @return the pairs
   /// that were not allowed before, for revokeAllowed().
   std::vector<std::pair<std::string, std::string>> allowGrippers(int a, int b);

@@ -6,6 +6,7 @@
 /// frame [m], angles in rad, times in s.
 
 #include <Eigen/Geometry>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -100,7 +101,18 @@ public:
   /// as it was after each plan.
   TaskPlan plan(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options);
 
+  /// Plans one arm's motion of a leg: World arm @p arm from @p start to @p goal, in the
+  /// state collisionWorld() is in then (the other arms, the held object, the allowed
+  /// contacts). A node sets one to have the legs planned elsewhere (by the arms'
+  /// planner nodes); by default they are planned here, by ArmPlanner.
+  using MotionPlanner = std::function<PlanResult(std::size_t arm, const std::vector<double>& start,
+                                                 const std::vector<double>& goal, const PlanOptions& options)>;
+  void setMotionPlanner(MotionPlanner planner) { motion_ = std::move(planner); }
+
   CollisionWorld& collisionWorld() { return *collision_; }
+  const CollisionWorld& collisionWorld() const { return *collision_; }
+  /// The allowed contacts as built (CollisionWorld::allowedBeyond tells what a plan added).
+  const CollisionWorld::AllowedSnapshot& builtAllowed() const { return allowed_; }
   /// Puts the collision world back as built (after using it directly).
   void restore() { reset(); }
   /// The collision-world index of World arm @p i.
@@ -123,6 +135,7 @@ private:
   std::vector<std::vector<double>> home_;
   std::vector<Eigen::Vector3d> approach_;
   CollisionWorld::AllowedSnapshot allowed_;
+  MotionPlanner motion_;
 };
 
 /// When several tasks run: the start of each task's plan [s] on one clock.

@@ -9,6 +9,7 @@
 #include <ssg_msgs/ManipulationPlan.h>
 #include <ssg_msgs/MeetPoint.h>
 #include <ssg_msgs/ObstacleArray.h>
+#include <ssg_msgs/PlanArmMotion.h>
 #include <ssg_msgs/SharedSpaceGraph.h>
 
 #include <string>
@@ -55,4 +56,21 @@ bool applyObstacles(World& world, const ssg_msgs::ObstacleArray& msg, std::strin
 ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& plan);
 /// The ssg_msgs/ResultCode value of a task code.
 int resultCode(TaskCode code);
+
+/// The ssg_msgs/ResultCode value of a motion planning code.
+int resultCode(PlanCode code);
+/// A leg's motion as a PlanArmMotion request: the arms' configurations, the held
+/// objects, the free objects and the contacts allowed beyond the built ones, as
+/// @p planner's collision world has them now.
+ssg_msgs::PlanArmMotion::Request toPlanArmMotion(const World& world, const ManipulationPlanner& planner,
+                                                 const std::vector<double>& start, const std::vector<double>& goal,
+                                                 const PlanOptions& options);
+/// The answer as a PlanResult (its path: the trajectory's points).
+PlanResult fromPlanArmMotion(const ssg_msgs::PlanArmMotion::Response& res);
+/// Puts a request's planning scene (held objects, free objects, allowed contacts) into
+/// @p planner's collision world; ManipulationPlanner::restore() takes it out. @return
+/// false (why in @p error, naming the field) when it names an unknown arm or object or
+/// is malformed; the world is then as built.
+bool applyPlanningScene(const World& world, ManipulationPlanner& planner, const ssg_msgs::PlanArmMotion::Request& req,
+                        std::string& error);
 }  // namespace ssg

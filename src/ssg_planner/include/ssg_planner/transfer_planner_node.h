@@ -4,7 +4,9 @@
 /// points, every arm's motion) on the latest D-SSG. Goals that arrive together are
 /// queued and planned one at a time; every goal ends with a status and a result code.
 ///
-/// Parameters (private): scene (required), robots_dir.
+/// Parameters (private): scene (required), robots_dir; remote_arm_planners (false): plan
+/// each leg's motion on the arm's planner node (service <arm_planners_ns><arm>/plan_arm_motion,
+/// arm_planners_ns "/" by default) instead of here.
 /// Action: plan_transfer (ssg_msgs/PlanTransfer).
 /// Subscribes: graph (ssg_msgs/SharedSpaceGraph: the arms' base poses),
 /// obstacles (ssg_msgs/ObstacleArray, in the graph frame).
@@ -17,6 +19,7 @@
 
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -44,12 +47,18 @@ private:
   void onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg);
   void work();
   void plan(GoalHandle gh);
+  /// A leg's motion planned by World arm @p arm's planner node.
+  PlanResult planRemotely(std::size_t arm, const std::vector<double>& start, const std::vector<double>& goal,
+                          const PlanOptions& options);
 
   ros::NodeHandle nh_, pnh_;
   std::optional<World> world_;
   std::unique_ptr<ManipulationPlanner> planner_;  // rebuilt when the world changed
   std::uint64_t graph_version_ = 0;
   std::mutex world_mutex_;
+  bool remote_ = false;
+  std::string arm_planners_ns_ = "/";
+  std::map<std::size_t, ros::ServiceClient> arm_clients_;
 
   std::deque<GoalHandle> queue_;
   std::mutex queue_mutex_;

@@ -1110,6 +1110,23 @@ Eigen::Isometry3d CollisionWorld::detach(int a, bool keep_as_object)
   return pose;
 }
 
+bool CollisionWorld::heldObject(int a, Obstacle& out) const
+{
+  const Impl::Arm& arm = impl_->arms.at(a);
+  if (!arm.held)
+    return false;
+  out = Obstacle{arm.held_id, arm.held_shape, arm.held_in_tool};
+  return true;
+}
+
+std::vector<Obstacle> CollisionWorld::objects() const
+{
+  std::vector<Obstacle> out;
+  for (const auto& [id, e] : impl_->objects)
+    out.push_back(Obstacle{id, impl_->object_shapes.at(id), e->tf});
+  return out;
+}
+
 bool CollisionWorld::holding(int a) const
 {
   return static_cast<bool>(impl_->arms.at(a).held);
@@ -1130,6 +1147,17 @@ bool CollisionWorld::allowed(const std::string& a, const std::string& b) const
 CollisionWorld::AllowedSnapshot CollisionWorld::allowedSnapshot() const
 {
   return AllowedSnapshot{std::vector<std::uint64_t>(impl_->acm.begin(), impl_->acm.end())};
+}
+
+std::vector<std::pair<std::string, std::string>> CollisionWorld::allowedBeyond(const AllowedSnapshot& snapshot) const
+{
+  const std::unordered_set<std::uint64_t> base(snapshot.pairs.begin(), snapshot.pairs.end());
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto k : impl_->acm)
+    if (!base.count(k))
+      out.emplace_back(impl_->owner_names[k >> 32], impl_->owner_names[k & 0xffffffffu]);
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 void CollisionWorld::restoreAllowed(const AllowedSnapshot& snapshot)

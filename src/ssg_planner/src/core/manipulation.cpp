@@ -258,8 +258,9 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     o.seed = opt.motion.seed * 31 + tp.legs.size();
     if (!opt.centralized || tp.sequence.size() < 2)
     {
-      const ArmPlanner single(cw, collision_arm_[motions.at(0).arm]);
-      r = single.plan(cw.configuration(collision_arm_[motions[0].arm]), motions[0].goal, o);
+      const std::size_t a = motions.at(0).arm;
+      const std::vector<double> from = cw.configuration(collision_arm_[a]);
+      r = motion_ ? motion_(a, from, motions[0].goal, o) : ArmPlanner(cw, collision_arm_[a]).plan(from, motions[0].goal, o);
       motions[0].result = r;
     }
     else

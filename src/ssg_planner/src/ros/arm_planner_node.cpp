@@ -110,19 +110,14 @@ bool ArmPlannerNode::onPlan(ssg_msgs::PlanArmMotion::Request& req, ssg_msgs::Pla
         q[j] = it->second;
     cw.setConfiguration(planner_->collisionArm(a), q);
   }
+  std::string error;
+  if (!applyPlanningScene(*world_, *planner_, req, error))
+    return fail(ssg_msgs::ResultCode::INVALID_INPUT, error);
   const int arm = planner_->collisionArm(arm_);
   const std::vector<double> start = req.start.empty() ? cw.configuration(arm) : req.start;
   const PlanResult r = ArmPlanner(cw, arm).plan(start, req.goal, o);
   planner_->restore();
-  switch (r.code)
-  {
-    case PlanCode::SUCCESS: res.result.val = ssg_msgs::ResultCode::SUCCESS; break;
-    case PlanCode::INVALID_INPUT: res.result.val = ssg_msgs::ResultCode::INVALID_INPUT; break;
-    case PlanCode::START_IN_COLLISION: res.result.val = ssg_msgs::ResultCode::START_IN_COLLISION; break;
-    case PlanCode::GOAL_IN_COLLISION: res.result.val = ssg_msgs::ResultCode::GOAL_IN_COLLISION; break;
-    case PlanCode::NO_IK_SOLUTION: res.result.val = ssg_msgs::ResultCode::NO_IK_SOLUTION; break;
-    case PlanCode::TIMED_OUT: res.result.val = ssg_msgs::ResultCode::TIMED_OUT; break;
-  }
+  res.result.val = resultCode(r.code);
   res.message = r.message;
   const std::string robot = world_->scene().robots[world_->arms()[arm_].robot].name;
   for (const auto& n : r.trajectory.joint_names)

@@ -307,4 +307,142 @@ bool applyObstacles(World& world, const ssg_msgs::ObstacleArray& msg, std::strin
   world.graph().setObstacles(std::move(obstacles));
   return true;
 }
+
+int resultCode(PlanCode c)
+{
+  using R = ssg_msgs::ResultCode;
+  switch (c)
+  {
+    case PlanCode::SUCCESS: return R::SUCCESS;
+    case PlanCode::INVALID_INPUT: return R::INVALID_INPUT;
+    case PlanCode::START_IN_COLLISION: return R::START_IN_COLLISION;
+    case PlanCode::GOAL_IN_COLLISION: return R::GOAL_IN_COLLISION;
+    case PlanCode::NO_IK_SOLUTION: return R::NO_IK_SOLUTION;
+    case PlanCode::TIMED_OUT: return R::TIMED_OUT;
+  }
+  return R::FAILURE;
+}
+
+ssg_msgs::PlanArmMotion::Request toPlanArmMotion(const World& world, const ManipulationPlanner& planner,
+                                                 const std::vector<double>& start, const std::vector<double>& goal,
+                                                 const PlanOptions& o)
+{
+  const CollisionWorld& cw = planner.collisionWorld();
+  ssg_msgs::PlanArmMotion::Request req;
+  req.start = start;
+  req.goal = goal;
+  req.planner = o.planner == PlanOptions::RRT_STAR ? "rrtstar" : "rrtconnect";
+  req.time_limit = o.time_limit;
+  req.seed = o.seed;
+  for (std::size_t a = 0; a < world.arms().size(); ++a)
+  {
+    const WorldArm& wa = world.arms()[a];
+    const std::string robot = world.scene().robots[wa.robot].name;
+    const auto& q = cw.configuration(planner.collisionArm(a));
+    for (std::size_t j = 0; j < q.size(); ++j)
+    {
+      req.others.name.push_back(robot + "/" + wa.chain->jointNames()[j]);
+      req.others.position.push_back(q[j]);
+    }
+    Obstacle held;
+    if (cw.heldObject(planner.collisionArm(a), held))
+    {
+      ssg_msgs::HeldObject h;
+      h.arm = wa.id;
+      h.object = toMsg(held);
+      req.held.push_back(h);
+    }
+  }
+  for (const auto& ob : cw.objects())
+    req.objects.push_back(toMsg(ob));
+  for (const auto& [x, y] : cw.allowedBeyond(planner.builtAllowed()))
+  {
+    req.allowed_a.push_back(x);
+    req.allowed_b.push_back(y);
+  }
+  return req;
+}
+
+PlanResult fromPlanArmMotion(const ssg_msgs::PlanArmMotion::Response& res)
+{
+  using R = ssg_msgs::ResultCode;
+  PlanResult r;
+  switch (res.result.val)
+  {
+    case R::SUCCESS: r.code = PlanCode::SUCCESS; break;
+    case R::START_IN_COLLISION: r.code = PlanCode::START_IN_COLLISION; break;
+    case R::GOAL_IN_COLLISION: r.code = PlanCode::GOAL_IN_COLLISION; break;
+    case R::NO_IK_SOLUTION: r.code = PlanCode::NO_IK_SOLUTION; break;
+    case R::TIMED_OUT: r.code = PlanCode::TIMED_OUT; break;
+    default: r.code = PlanCode::INVALID_INPUT; break;
+  }
+  r.message = res.message;
+  for (const auto& n : res.trajectory.joint_names)
+    r.trajectory.joint_names.push_back(n.substr(n.find('/') + 1));  // "<robot>/<joint>"
+  for (const auto& p : res.trajectory.points)
+  {
+    r.trajectory.t.push_back(p.time_from_start.toSec());
+    r.trajectory.q.push_back(p.positions);
+  }
+  r.path = r.trajectory.q;
+  if (r.ok() && r.path.empty())
+  {
+    r.code = PlanCode::INVALID_INPUT;
+    r.message = "the arm planner answered SUCCESS with an empty trajectory";
+  }
+  return r;
+}
+
+bool applyPlanningScene(const World& world, ManipulationPlanner& planner, const ssg_msgs::PlanArmMotion::Request& req,
+                        std::string& error)
+{
+  CollisionWorld& cw = planner.collisionWorld();
+  auto fail = [&](const std::string& why) {
+    error = why;
+    planner.restore();
+    return false;
+  };
+  if (req.allowed_a.size() != req.allowed_b.size())
+    return fail("allowed_a and allowed_b differ in length");
+  ssg_msgs::ObstacleArray objects;
+  objects.obstacles = req.objects;
+  std::vector<Obstacle> free;
+  if (!fromMsg(objects, free, error))
+    return fail("objects: " + error);
+  for (const auto& ob : free)
+  {
+    if (!world.scene().object(ob.id))
+      return fail("objects: '" + ob.id + "' is not an object of the scene");
+    cw.removeObject(ob.id);
+    cw.addObject(ob);
+  }
+  for (std::size_t i = 0; i < req.held.size(); ++i)
+  {
+    const auto& h = req.held[i];
+    const std::string where = "held[" + std::to_string(i) + "]";
+    int arm = -1;
+    for (std::size_t a = 0; a < world.arms().size(); ++a)
+      if (world.arms()[a].id == h.arm)
+        arm = planner.collisionArm(a);
+    if (arm < 0)
+      return fail(where + ".arm: no arm '" + h.arm + "' in the scene");
+    if (cw.holding(arm))
+      return fail(where + ".arm: '" + h.arm + "' holds two objects");
+    ssg_msgs::ObstacleArray one;
+    one.obstacles = {h.object};
+    std::vector<Obstacle> parsed;
+    if (!fromMsg(one, parsed, error))
+      return fail(where + ".object: " + error);
+    if (!world.scene().object(parsed[0].id))
+      return fail(where + ".object: '" + parsed[0].id + "' is not an object of the scene");
+    cw.attach(arm, parsed[0].id, parsed[0].shape, parsed[0].pose);
+  }
+  for (std::size_t i = 0; i < req.allowed_a.size(); ++i)
+  {
+    if (req.allowed_a[i].empty() || req.allowed_b[i].empty())
+      return fail("allowed[" + std::to_string(i) + "]: an empty owner name");
+    cw.allow(req.allowed_a[i], req.allowed_b[i]);
+  }
+  return true;
+}
 }  // namespace ssg

@@ -14,14 +14,19 @@ TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh
 {
   world_.emplace(loadWorld(pnh_));
   graph_version_ = world_->graph().version();
+  pnh_.param("remote_arm_planners", remote_, false);
+  pnh_.param("arm_planners_ns", arm_planners_ns_, std::string("/"));
+  if (arm_planners_ns_.empty() || arm_planners_ns_.back() != '/')
+    arm_planners_ns_ += "/";
   graph_sub_ = nh_.subscribe("graph", 1, &TransferPlannerNode::onGraph, this);
   obstacle_sub_ = nh_.subscribe("obstacles", 1, &TransferPlannerNode::onObstacles, this);
   worker_ = std::thread([this] { work(); });
   server_ = std::make_unique<Server>(nh_, "plan_transfer", [this](GoalHandle gh) { onGoal(gh); },
                                      [this](GoalHandle gh) { onCancel(gh); }, false);
   server_->start();
-  ROS_INFO("transfer_planner: scene '%s', %zu arms, action %s", world_->scene().name.c_str(), world_->arms().size(),
-           nh_.resolveName("plan_transfer").c_str());
+  ROS_INFO("transfer_planner: scene '%s', %zu arms, action %s, motions planned %s", world_->scene().name.c_str(),
+           world_->arms().size(), nh_.resolveName("plan_transfer").c_str(),
+           remote_ ? ("by the arm planners under " + arm_planners_ns_).c_str() : "here");
 }
 
 TransferPlannerNode::~TransferPlannerNode()
@@ -142,7 +147,14 @@ void TransferPlannerNode::plan(GoalHandle gh)
 
   std::lock_guard<std::mutex> lock(world_mutex_);
   if (!planner_)
+  {
     planner_ = std::make_unique<ManipulationPlanner>(*world_);
+    if (remote_)
+      planner_->setMotionPlanner([this](std::size_t arm, const std::vector<double>& start,
+                                        const std::vector<double>& to, const PlanOptions& options) {
+        return planRemotely(arm, start, to, options);
+      });
+  }
   TaskPlan tp = planner_->plan(goal->object, target, o);
   r.graph_version = graph_version_;
   r.result.val = resultCode(tp.code);
@@ -154,5 +166,35 @@ void TransferPlannerNode::plan(GoalHandle gh)
   }
   else
     gh.setAborted(r, r.message);
+}
+
+PlanResult TransferPlannerNode::planRemotely(std::size_t arm, const std::vector<double>& start,
+                                             const std::vector<double>& goal, const PlanOptions& options)
+{
+  const auto t0 = ros::WallTime::now();
+  const std::string service = arm_planners_ns_ + world_->arms().at(arm).id + "/plan_arm_motion";
+  ssg_msgs::PlanArmMotion srv;
+  srv.request = toPlanArmMotion(*world_, *planner_, start, goal, options);
+  PlanResult r;
+  bool called = false;
+  for (int attempt = 0; attempt < 2 && !called; ++attempt)
+  {
+    auto& client = arm_clients_[arm];
+    if (!client.isValid() || attempt > 0)
+    {
+      client = nh_.serviceClient<ssg_msgs::PlanArmMotion>(service, true);
+      client.waitForExistence(ros::Duration(5.0));
+    }
+    called = client.call(srv);
+  }
+  if (!called)
+  {
+    r.code = PlanCode::TIMED_OUT;
+    r.message = "the arm planner " + service + " did not answer";
+  }
+  else
+    r = fromPlanArmMotion(srv.response);
+  r.planning_time = (ros::WallTime::now() - t0).toSec();
+  return r;
 }
 }  // namespace ssg

@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""rostest: a transfer planner whose legs the arms' planner nodes plan gives the plan the
+in-process planner gives (same seeds, same scene: the same legs between the same
+configurations); without its arm planners a goal ends with a code and a message naming
+the service."""
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import Pose
+from ssg_msgs.msg import PlanTransferAction, PlanTransferGoal, ResultCode
+
+
+def goal(seed):
+    g = PlanTransferGoal()
+    g.object = "pringles"
+    g.goal = Pose()
+    g.goal.position.x, g.goal.position.y, g.goal.position.z = 0.4, -0.5, 0.90  # the scene's task
+    g.goal.orientation.w = 1.0
+    g.seed = seed
+    g.time_limit = 5.0
+    return g
+
+
+class TestRemoteArmPlanners(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_transfer_planner_remote")
+
+    def run_goal(self, action, g, timeout=90.0):
+        c = actionlib.SimpleActionClient(action, PlanTransferAction)
+        self.assertTrue(c.wait_for_server(rospy.Duration(60)), "no server " + action)
+        c.send_goal(g)
+        self.assertTrue(c.wait_for_result(rospy.Duration(timeout)), "no result from " + action)
+        return c.get_state(), c.get_result()
+
+    def test_remote_legs_equal_local_legs(self):
+        for seed in (1, 2):
+            remote_state, remote = self.run_goal("plan_transfer", goal(seed))
+            local_state, local = self.run_goal("local/plan_transfer", goal(seed))
+            self.assertEqual(local_state, GoalStatus.SUCCEEDED, local.message)
+            self.assertEqual(remote_state, GoalStatus.SUCCEEDED, remote.message)
+            self.assertEqual(remote.result.val, ResultCode.SUCCESS)
+            self.assertEqual(remote.plan.arm_sequence, local.plan.arm_sequence)
+            self.assertEqual(len(remote.plan.legs), len(local.plan.legs))
+            # The same legs between the same configurations (grasps, meet points and place
+            # come from the transfer planner; the paths between, from the arm planners, may
+            # differ by round-off in the scene they were sent).
+            for r, l in zip(remote.plan.legs, local.plan.legs):
+                self.assertEqual((r.arm, r.purpose), (l.arm, l.purpose))
+                self.assertEqual(r.trajectory.joint_names, l.trajectory.joint_names)
+                for end in (0, -1):
+                    for x, y in zip(r.trajectory.points[end].positions, l.trajectory.points[end].positions):
+                        self.assertAlmostEqual(x, y, places=6, msg=r.arm + " " + r.purpose)
+                self.assertAlmostEqual(r.trajectory.points[-1].time_from_start.to_sec(),
+                                       l.trajectory.points[-1].time_from_start.to_sec(), delta=0.5)
+
+    def test_missing_arm_planners_end_the_goal_with_a_code(self):
+        state, result = self.run_goal("broken/plan_transfer", goal(1))
+        self.assertEqual(state, GoalStatus.ABORTED)
+        self.assertNotEqual(result.result.val, ResultCode.SUCCESS)
+        self.assertIn("/nowhere/movo/left/plan_arm_motion did not answer", result.message)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("ssg_planner", "test_transfer_planner_remote", TestRemoteArmPlanners)
