@@ -65,7 +65,8 @@ public:
   std::vector<double> randomConfiguration(std::mt19937_64& rng) const;
   /// The tip pose and the geometric Jacobian at @p q, both in the root frame: column j
   /// is joint j's [linear; angular] velocity of the tip point (KDL).
-  void jacobian(const std::vector<double>& q, Eigen::Isometry3d& tip, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const;
+  void jacobian(const std::vector<double>& q, Eigen::Isometry3d& tip,
+                Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const;
   /// One local inverse-kinematics solve: damped least squares (Levenberg-Marquardt) on
   /// KDL's forward kinematics and Jacobian, from @p seed toward the tip pose @p target
   /// (root frame). The orientation error counts @p rot_weight m per rad (0: position

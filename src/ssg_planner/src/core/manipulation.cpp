@@ -260,7 +260,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     {
       const std::size_t a = motions.at(0).arm;
       const std::vector<double> from = cw.configuration(collision_arm_[a]);
-      r = motion_ ? motion_(a, from, motions[0].goal, o) : ArmPlanner(cw, collision_arm_[a]).plan(from, motions[0].goal, o);
+      r = motion_ ? motion_(a, from, motions[0].goal, o)
+                  : ArmPlanner(cw, collision_arm_[a]).plan(from, motions[0].goal, o);
       motions[0].result = r;
     }
     else

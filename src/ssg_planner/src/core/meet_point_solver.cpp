@@ -89,8 +89,8 @@ double objectiveCb(unsigned n, const double* x, double* grad, void* data)
     double g = 2.0 * e.dot(0.5 * col.head<3>());
     if (p->o.orientation)
     {
-      const Eigen::Matrix3d dR =
-          giver ? Eigen::Matrix3d(-skew(col.tail<3>()) * k.ta.linear() * rel) : Eigen::Matrix3d(skew(col.tail<3>()) * k.tb.linear());
+      const Eigen::Matrix3d dR = giver ? Eigen::Matrix3d(-skew(col.tail<3>()) * k.ta.linear() * rel)
+                                       : Eigen::Matrix3d(skew(col.tail<3>()) * k.tb.linear());
       g += 0.1 * 2.0 * (D.array() * dR.array()).sum();
     }
     grad[i] = g + 2e-4 * (x[i] - p->x0[i]);

@@ -248,10 +248,10 @@ private:
 /// States are checked with @p valid; motions with @p certificate (see
 /// SweptMotionValidator), or every `resolution` rad when the options say so.
 /// @return false when no path was found in time.
-bool solveJointSpace(const std::vector<JointLimits>& limits, const std::function<bool(const std::vector<double>&)>& valid,
-                     const Certificate& certificate, const std::vector<double>& start,
-                     const std::vector<double>& goal, const PlanOptions& o, Clock::time_point t0,
-                     std::vector<std::vector<double>>& path_out, bool straight_only = false)
+bool solveJointSpace(const std::vector<JointLimits>& limits,
+                     const std::function<bool(const std::vector<double>&)>& valid, const Certificate& certificate,
+                     const std::vector<double>& start, const std::vector<double>& goal, const PlanOptions& o,
+                     Clock::time_point t0, std::vector<std::vector<double>>& path_out, bool straight_only = false)
 {
   const std::size_t n = limits.size();
   path_out.clear();
