@@ -10,22 +10,14 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import Pose
-from ssg_msgs.msg import PlanTransferAction, PlanTransferGoal, ResultCode
+from ssg_msgs.msg import PlanTransferAction, ResultCode
+from transfer_goals import transfer_goal
 
 GOAL = (-0.691947, -0.3995, 0.0)  # the scene's task goal, by r5
 
 
 def goal(obj="puck", xyz=GOAL, planner="", seed=0):
-    g = PlanTransferGoal()
-    g.object = obj
-    g.goal = Pose()
-    g.goal.position.x, g.goal.position.y, g.goal.position.z = xyz
-    g.goal.orientation.w = 1.0
-    g.planner = planner
-    g.seed = seed
-    g.time_limit = 2.0
-    return g
+    return transfer_goal(obj, xyz, planner, seed)
 
 
 class TestTransferPlanner(unittest.TestCase):

@@ -9,19 +9,12 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import Pose
-from ssg_msgs.msg import PlanTransferAction, PlanTransferGoal, ResultCode
+from ssg_msgs.msg import PlanTransferAction, ResultCode
+from transfer_goals import transfer_goal
 
 
 def goal(seed):
-    g = PlanTransferGoal()
-    g.object = "pringles"
-    g.goal = Pose()
-    g.goal.position.x, g.goal.position.y, g.goal.position.z = 0.4, -0.5, 0.90  # the scene's task
-    g.goal.orientation.w = 1.0
-    g.seed = seed
-    g.time_limit = 5.0
-    return g
+    return transfer_goal("pringles", (0.4, -0.5, 0.90), seed=seed, time_limit=5.0)  # the scene's task
 
 
 class TestRemoteArmPlanners(unittest.TestCase):
