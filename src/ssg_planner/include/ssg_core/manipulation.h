@@ -33,6 +33,8 @@ enum class TaskCode
   NO_MEET_POINT
 };
 const char* taskCodeName(TaskCode c);
+/// The task code of a motion planning code (they share their names).
+TaskCode taskCode(PlanCode c);
 
 /// One arm's motion of a plan.
 struct Leg

@@ -11,6 +11,7 @@
 #include <ssg_msgs/ObstacleArray.h>
 #include <ssg_msgs/PlanArmMotion.h>
 #include <ssg_msgs/SharedSpaceGraph.h>
+#include <trajectory_msgs/JointTrajectory.h>
 
 #include <string>
 #include <vector>
@@ -52,6 +53,8 @@ bool applyGraph(World& world, const ssg_msgs::SharedSpaceGraph& msg, std::string
 /// @p error) on a malformed message or another frame; the World is then unchanged.
 bool applyObstacles(World& world, const ssg_msgs::ObstacleArray& msg, std::string& error);
 
+/// A trajectory as a message, its joint names prefixed with @p name_prefix.
+trajectory_msgs::JointTrajectory toMsg(const Trajectory& trajectory, const std::string& name_prefix = "");
 /// A task plan as a message: arm ids from @p world, one JointTrajectory per leg.
 ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& plan);
 /// The ssg_msgs/ResultCode value of a task code.

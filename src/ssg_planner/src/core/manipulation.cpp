@@ -17,20 +17,6 @@ double ms(Clock::time_point a, Clock::time_point b)
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
-TaskCode fromPlan(PlanCode c)
-{
-  switch (c)
-  {
-    case PlanCode::SUCCESS: return TaskCode::SUCCESS;
-    case PlanCode::INVALID_INPUT: return TaskCode::INVALID_INPUT;
-    case PlanCode::START_IN_COLLISION: return TaskCode::START_IN_COLLISION;
-    case PlanCode::GOAL_IN_COLLISION: return TaskCode::GOAL_IN_COLLISION;
-    case PlanCode::NO_IK_SOLUTION: return TaskCode::NO_IK_SOLUTION;
-    case PlanCode::TIMED_OUT: return TaskCode::TIMED_OUT;
-  }
-  return TaskCode::INVALID_INPUT;
-}
-
 /// Length of a shape along its z axis [m].
 double axialLength(const Shape& s)
 {
@@ -43,6 +29,20 @@ double axialLength(const Shape& s)
   return 0.0;
 }
 }  // namespace
+
+TaskCode taskCode(PlanCode c)
+{
+  switch (c)
+  {
+    case PlanCode::SUCCESS: return TaskCode::SUCCESS;
+    case PlanCode::INVALID_INPUT: return TaskCode::INVALID_INPUT;
+    case PlanCode::START_IN_COLLISION: return TaskCode::START_IN_COLLISION;
+    case PlanCode::GOAL_IN_COLLISION: return TaskCode::GOAL_IN_COLLISION;
+    case PlanCode::NO_IK_SOLUTION: return TaskCode::NO_IK_SOLUTION;
+    case PlanCode::TIMED_OUT: return TaskCode::TIMED_OUT;
+  }
+  return TaskCode::INVALID_INPUT;
+}
 
 const char* taskCodeName(TaskCode c)
 {
@@ -392,7 +392,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[first].id + " cannot grasp " + object +
                                                 (lifts ? " and lift it" : ""));
   if (!move(first, q, r))
-    return finish(fromPlan(r.code), world_.arms()[first].id + " pick: " + r.message);
+    return finish(taskCode(r.code), world_.arms()[first].id + " pick: " + r.message);
   addLeg(first, Leg::TRANSIT, "pick", r, Eigen::Isometry3d::Identity());
   const Eigen::Isometry3d grasp_first = cw.toolPose(c_first, q).inverse() * start_pose;
   cw.attach(c_first, object, body->shape, grasp_first);
@@ -404,7 +404,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     if (lift_from != q && !above(first, q, q_up))
       return finish(TaskCode::NO_IK_SOLUTION, world_.arms()[first].id + " cannot lift " + object);
     if (!move(first, q_up, r))
-      return finish(fromPlan(r.code), world_.arms()[first].id + " lift: " + r.message);
+      return finish(taskCode(r.code), world_.arms()[first].id + " lift: " + r.message);
     addLeg(first, Leg::TRANSFER, "lift", r, grasp_first);
     allowSupports(sup, false);
   }
@@ -482,7 +482,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
         else
         {
           failure = world_.arms()[a].id + " and " + world_.arms()[b].id + " to the handoff: " + r.message;
-          code = fromPlan(r.code);
+          code = taskCode(r.code);
         }
       }
       for (int step = 0; step < 2 && moved && !opt.centralized; ++step)
@@ -496,7 +496,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
         {
           failure = world_.arms()[giver_now ? a : b].id + (giver_now ? " to the meet point: " : " to receive: ") +
                     r.message;
-          code = fromPlan(r.code);
+          code = taskCode(r.code);
         }
       }
       if (moved)
@@ -523,7 +523,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     // The giver goes home (its gripper may leave the object it touches).
     allowGripper(a, true);
     if (!move(a, home_[a], r))
-      return finish(fromPlan(r.code), world_.arms()[a].id + " retreat: " + r.message);
+      return finish(taskCode(r.code), world_.arms()[a].id + " retreat: " + r.message);
     addLeg(a, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
     allowGripper(a, false);
     cw.revokeAllowed(hands);
@@ -539,7 +539,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
                                                   " at the goal");
     if (!move(last, q, r))
-      return finish(fromPlan(r.code), world_.arms()[last].id + " place: " + r.message);
+      return finish(taskCode(r.code), world_.arms()[last].id + " place: " + r.message);
     addLeg(last, Leg::TRANSFER, "place", r, holding);
   }
   else
@@ -566,11 +566,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
                                                   " at the goal");
     if (!move(last, q_up, r))
-      return finish(fromPlan(r.code), world_.arms()[last].id + " to the goal: " + r.message);
+      return finish(taskCode(r.code), world_.arms()[last].id + " to the goal: " + r.message);
     addLeg(last, Leg::TRANSFER, "to goal", r, holding);
     allowSupports(sup, true);
     if (!move(last, q, r))
-      return finish(fromPlan(r.code), world_.arms()[last].id + " place: " + r.message);
+      return finish(taskCode(r.code), world_.arms()[last].id + " place: " + r.message);
     addLeg(last, Leg::TRANSFER, "place", r, holding);
     allowSupports(sup, false);
   }
@@ -578,7 +578,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(last), time});
   allowGripper(last, true);
   if (!move(last, home_[last], r))
-    return finish(fromPlan(r.code), world_.arms()[last].id + " retreat: " + r.message);
+    return finish(taskCode(r.code), world_.arms()[last].id + " retreat: " + r.message);
   addLeg(last, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
 
   return finish(TaskCode::SUCCESS, std::to_string(tp.sequence.size()) + " arms, " +

@@ -119,16 +119,7 @@ bool ArmPlannerNode::onPlan(ssg_msgs::PlanArmMotion::Request& req, ssg_msgs::Pla
   planner_->restore();
   res.result.val = resultCode(r.code);
   res.message = r.message;
-  const std::string robot = world_->scene().robots[world_->arms()[arm_].robot].name;
-  for (const auto& n : r.trajectory.joint_names)
-    res.trajectory.joint_names.push_back(robot + "/" + n);
-  for (std::size_t k = 0; k < r.trajectory.q.size(); ++k)
-  {
-    trajectory_msgs::JointTrajectoryPoint p;
-    p.positions = r.trajectory.q[k];
-    p.time_from_start = ros::Duration(r.trajectory.t[k]);
-    res.trajectory.points.push_back(p);
-  }
+  res.trajectory = toMsg(r.trajectory, world_->scene().robots[world_->arms()[arm_].robot].name + "/");
   return true;
 }
 }  // namespace ssg

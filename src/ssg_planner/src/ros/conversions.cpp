@@ -226,6 +226,21 @@ ssg_msgs::Obstacle toMsg(const Obstacle& o)
   }
   return m;
 }
+trajectory_msgs::JointTrajectory toMsg(const Trajectory& tr, const std::string& name_prefix)
+{
+  trajectory_msgs::JointTrajectory m;
+  for (const auto& n : tr.joint_names)
+    m.joint_names.push_back(name_prefix + n);
+  for (std::size_t k = 0; k < tr.q.size(); ++k)
+  {
+    trajectory_msgs::JointTrajectoryPoint p;
+    p.positions = tr.q[k];
+    p.time_from_start = ros::Duration(tr.t[k]);
+    m.points.push_back(p);
+  }
+  return m;
+}
+
 ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& tp)
 {
   ssg_msgs::ManipulationPlan m;
@@ -242,14 +257,7 @@ ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& tp)
     l.purpose = leg.purpose;
     l.grasp = toMsg(leg.grasp);
     l.start_time = leg.start_time;
-    l.trajectory.joint_names = leg.trajectory.joint_names;
-    for (std::size_t k = 0; k < leg.trajectory.q.size(); ++k)
-    {
-      trajectory_msgs::JointTrajectoryPoint p;
-      p.positions = leg.trajectory.q[k];
-      p.time_from_start = ros::Duration(leg.trajectory.t[k]);
-      l.trajectory.points.push_back(p);
-    }
+    l.trajectory = toMsg(leg.trajectory);
     m.legs.push_back(l);
   }
   m.planning_time = tp.t_total / 1000.0;
@@ -310,17 +318,7 @@ bool applyObstacles(World& world, const ssg_msgs::ObstacleArray& msg, std::strin
 
 int resultCode(PlanCode c)
 {
-  using R = ssg_msgs::ResultCode;
-  switch (c)
-  {
-    case PlanCode::SUCCESS: return R::SUCCESS;
-    case PlanCode::INVALID_INPUT: return R::INVALID_INPUT;
-    case PlanCode::START_IN_COLLISION: return R::START_IN_COLLISION;
-    case PlanCode::GOAL_IN_COLLISION: return R::GOAL_IN_COLLISION;
-    case PlanCode::NO_IK_SOLUTION: return R::NO_IK_SOLUTION;
-    case PlanCode::TIMED_OUT: return R::TIMED_OUT;
-  }
-  return R::FAILURE;
+  return resultCode(taskCode(c));
 }
 
 ssg_msgs::PlanArmMotion::Request toPlanArmMotion(const World& world, const ManipulationPlanner& planner,
