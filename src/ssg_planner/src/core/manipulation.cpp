@@ -442,13 +442,14 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     // Of the feasible handoffs, one that both arms reach in a straight line is taken
     // first when there is one (the giver with the receiver where it is, the receiver
     // with the giver at the handoff): no search, and shorter motions.
-    const std::vector<double> qa_now = cw.configuration(ca), qb_now = cw.configuration(cb);
+    // (Where the two arms are before the handoff; solveHandoff puts them back there.)
+    const std::vector<double> qa_before = cw.configuration(ca), qb_before = cw.configuration(cb);
     const auto straight = [&](const HandoffSolution& sol) {
-      if (!ArmPlanner(cw, ca).straightFree(qa_now, sol.giver_q, opt.motion))
+      if (!ArmPlanner(cw, ca).straightFree(qa_before, sol.giver_q, opt.motion))
         return false;
       cw.setConfiguration(ca, sol.giver_q);
-      const bool ok = ArmPlanner(cw, cb).straightFree(qb_now, sol.receiver_q, opt.motion);
-      cw.setConfiguration(ca, qa_now);
+      const bool ok = ArmPlanner(cw, cb).straightFree(qb_before, sol.receiver_q, opt.motion);
+      cw.setConfiguration(ca, qa_before);
       return ok;
     };
     const Handoff h = solveHandoff(cw, ca, cb, candidates, ho, straight);
@@ -462,7 +463,6 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     const auto hands = cw.allowGrippers(ca, cb);
     const HandoffSolution* chosen = nullptr;
     std::string failure;
-    const std::vector<double> qa_before = cw.configuration(ca), qb_before = cw.configuration(cb);
     const std::size_t legs_before = tp.legs.size();
     const double time_before = time;
     TaskCode code = TaskCode::NO_MEET_POINT;
