@@ -154,6 +154,6 @@ private:
   std::vector<std::vector<double>> channels() const;
   CollisionWorld& world_;
   std::vector<int> arms_;
-  mutable std::vector<std::size_t> channel_counts_;  // channels per arm, set by channels()
+  std::vector<std::size_t> channel_counts_;  // clearance channels per arm
 };
 }  // namespace ssg

@@ -593,6 +593,8 @@ Trajectory timePath(const std::vector<std::vector<double>>& path, const std::vec
 }
 CompositePlanner::CompositePlanner(CollisionWorld& world, std::vector<int> arms) : world_(world), arms_(std::move(arms))
 {
+  for (int a : arms_)
+    channel_counts_.push_back(world_.sweepChannels(a).size());
 }
 
 bool CompositePlanner::valid(const std::vector<double>& x) const
@@ -643,32 +645,26 @@ std::vector<std::vector<double>> CompositePlanner::channels() const
   // sees the other arms move: their sweep is added (two arms that both move come closer
   // by at most the sum of their sweeps).
   std::vector<std::size_t> offsets;
+  std::vector<std::vector<double>> sweeps;  // each arm's whole sweep
   std::size_t n = 0;
   for (int a : arms_)
   {
     offsets.push_back(n);
     n += world_.armModel(a).dof();
+    sweeps.push_back(world_.sweepRadii(a));
   }
   std::vector<std::vector<double>> out;
-  channel_counts_.clear();
   for (std::size_t i = 0; i < arms_.size(); ++i)
-  {
-    const auto chans = world_.sweepChannels(arms_[i]);
-    channel_counts_.push_back(chans.size());
-    for (const auto& ch : chans)
+    for (const auto& ch : world_.sweepChannels(arms_[i]))
     {
       std::vector<double> r(n, 0.0);
       std::copy(ch.radii.begin(), ch.radii.end(), r.begin() + static_cast<long>(offsets[i]));
       if (ch.world)
         for (std::size_t k = 0; k < arms_.size(); ++k)
           if (k != i)
-          {
-            const auto other = world_.sweepRadii(arms_[k]);
-            std::copy(other.begin(), other.end(), r.begin() + static_cast<long>(offsets[k]));
-          }
+            std::copy(sweeps[k].begin(), sweeps[k].end(), r.begin() + static_cast<long>(offsets[k]));
       out.push_back(std::move(r));
     }
-  }
   return out;
 }
 
