@@ -176,16 +176,13 @@ PlanResult TransferPlannerNode::planRemotely(std::size_t arm, const std::vector<
   ssg_msgs::PlanArmMotion srv;
   srv.request = toPlanArmMotion(*world_, *planner_, start, goal, options);
   PlanResult r;
-  bool called = false;
-  for (int attempt = 0; attempt < 2 && !called; ++attempt)
+  // A persistent connection, made again (waiting up to 5 s) when there is none or it broke.
+  auto& client = arm_clients_[arm];
+  bool called = client.isValid() && client.call(srv);
+  if (!called)
   {
-    auto& client = arm_clients_[arm];
-    if (!client.isValid() || attempt > 0)
-    {
-      client = nh_.serviceClient<ssg_msgs::PlanArmMotion>(service, true);
-      client.waitForExistence(ros::Duration(5.0));
-    }
-    called = client.call(srv);
+    client = nh_.serviceClient<ssg_msgs::PlanArmMotion>(service, true);
+    called = client.waitForExistence(ros::Duration(5.0)) && client.call(srv);
   }
   if (!called)
   {
