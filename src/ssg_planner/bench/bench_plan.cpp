@@ -5,10 +5,14 @@
 // sequence's arms, giver and receiver moving to each handoff together; the same
 // certified motion checks as SSG) runs side by side on the same seeds; with --discrete
 // also the same baseline with OMPL's discrete motion checks (every 0.005 rad), as it
-// is usually set up. --chains also plans along rows of 2..8 planar 3-DOF arms (links
-// 0.3 0.3 0.15 m, 0.9 m apart), object at one end, goal at the other.
-// Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX --chain-seeds N --robots-dir DIR]
-//                   [--csv OUT.csv] [--legs] [--discrete] SCENE.yaml...
+// is usually set up. Rows of arms, object at one end, goal at the other: --chains MAX,
+// 2..MAX planar 3-DOF arms (links 0.3 0.3 0.15 m, 0.9 m apart, free space);
+// --fenced-rows MAX, 2..MAX FANUC LR Mate 200iC on pedestals 1.1 m apart, facing in
+// turn, with a fence between neighbours and a 0.5 x 0.5 m window in it to hand through
+// (the discrete baseline is left out there: it takes minutes).
+// Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX] [--fenced-rows MAX]
+//                   [--chain-seeds N] [--robots-dir DIR] [--csv OUT.csv] [--legs] [--discrete]
+//                   SCENE.yaml...
 // --legs: after each scene task, where the SSG planner's time goes (IK, meet points, each
 // leg) and how long the plan takes to run.
 // For tuning: --no-baseline (SSG only), --cap M and --range RAD (PlanOptions::clearance_cap, range).
@@ -17,11 +21,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "row_scenes.h"
 #include "ssg_core/manipulation.h"
 
 namespace
@@ -153,16 +159,27 @@ void breakdown(const std::string& scene, const std::string& task, const Stats& s
   std::printf("\n\n");
 }
 
-std::string chainScene(int n)
+/// Rows of 2..@p max arms made by @p scene (n -> scene text), written to a temporary
+/// directory: SSG and the baseline on each (the discrete baseline with @p discrete).
+void rows(const std::string& family, const std::function<std::string(int)>& scene, int max, int seeds,
+          double time_limit, bool discrete, const std::string& robots_dir, std::FILE* csv)
 {
-  std::string s = "name: chain_" + std::to_string(n) + "\ngraph: {reach_model: sphere, weight: hops}\nrobots:\n";
-  for (int i = 0; i < n; ++i)
-    s += "  - name: r" + std::to_string(i + 1) + "\n    model: planar_arm\n    args: {links: \"0.3 0.3 0.15\"}\n" +
-         "    base_pose: {xyz: [" + std::to_string(0.9 * i) + ", 0.0, 0.0]}\n" +
-         "    arms:\n      - {name: arm, root: base_link, tip: tool_link, approach: [1, 0, 0], home: [1.5707963, 0, 0]}\n";
-  s += "objects:\n  - {name: puck, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [-0.6, 0.0, 0.0]}}\n";
-  s += "tasks:\n  - {name: carry, object: puck, goal: {xyz: [" + std::to_string(0.9 * (n - 1) + 0.6) + ", 0.0, 0.0]}}\n";
-  return s;
+  const auto dir = std::filesystem::temp_directory_path() / "ssg_bench_rows";
+  std::filesystem::create_directories(dir);
+  for (int n = 2; n <= max; ++n)
+  {
+    const auto file = dir / (family + "_" + std::to_string(n) + ".yaml");
+    std::ofstream(file) << scene(n);
+    ssg::WorldOptions wo;
+    wo.robots_dir = robots_dir;
+    const ssg::World world = ssg::World::load(file.string(), wo);
+    const auto& task = world.scene().tasks.at(0);
+    row(world.scene().name, task.name, "ssg", run(world, task, seeds, time_limit, false), csv, n);
+    row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, n);
+    if (discrete)
+      row(world.scene().name, task.name, "centralized-discrete", run(world, task, seeds, time_limit, true, true),
+          csv, n);
+  }
 }
 }  // namespace
 
@@ -183,7 +200,7 @@ int main(int argc, char** argv)
 
 int benchMain(int argc, char** argv)
 {
-  int seeds = 50, chains = 0, chain_seeds = 10;
+  int seeds = 50, chains = 0, fenced_rows = 0, chain_seeds = 10;
   bool legs = false, baseline = true, discrete = false;
   double time_limit = 5.0;
   std::string robots_dir, csv_path;
@@ -197,6 +214,8 @@ int benchMain(int argc, char** argv)
       time_limit = std::stod(argv[++i]);
     else if (a == "--chains" && i + 1 < argc)
       chains = std::stoi(argv[++i]);
+    else if (a == "--fenced-rows" && i + 1 < argc)
+      fenced_rows = std::stoi(argv[++i]);
     else if (a == "--chain-seeds" && i + 1 < argc)
       chain_seeds = std::stoi(argv[++i]);
     else if (a == "--robots-dir" && i + 1 < argc)
@@ -245,25 +264,8 @@ int benchMain(int argc, char** argv)
         breakdown(world.scene().name, task.name, st);
     }
   }
-  if (chains >= 2)
-  {
-    const auto dir = std::filesystem::temp_directory_path() / "ssg_bench_chains";
-    std::filesystem::create_directories(dir);
-    for (int n = 2; n <= chains; ++n)
-    {
-      const auto file = dir / ("chain_" + std::to_string(n) + ".yaml");
-      std::ofstream(file) << chainScene(n);
-      ssg::WorldOptions wo;
-      wo.robots_dir = robots_dir;
-      const ssg::World world = ssg::World::load(file.string(), wo);
-      const auto& task = world.scene().tasks.at(0);
-      row(world.scene().name, task.name, "ssg", run(world, task, chain_seeds, time_limit, false), csv, n);
-      row(world.scene().name, task.name, "centralized", run(world, task, chain_seeds, time_limit, true), csv, n);
-      if (discrete)
-        row(world.scene().name, task.name, "centralized-discrete",
-            run(world, task, chain_seeds, time_limit, true, true), csv, n);
-    }
-  }
+  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, discrete, robots_dir, csv);
+  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, false, robots_dir, csv);
   if (csv)
     std::fclose(csv);
   return 0;

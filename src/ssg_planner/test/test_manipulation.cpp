@@ -6,6 +6,7 @@
 
 #include <map>
 
+#include "../bench/row_scenes.h"
 #include "ssg_core/manipulation.h"
 #include "test_helpers.h"
 
@@ -280,6 +281,42 @@ TEST(Manipulation, GroceryThroughThreeArms)
   EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"fanuc_a/arm", "fanuc_b/arm", "movo/right"}));
   EXPECT_EQ(tp.meet_points.size(), 2u);
   expectSoundPlan(world, tp, task.goal);
+}
+
+// The benchmark's fenced row of three FANUC arms: the can goes f1 -> f2 -> f3 through
+// the two windows in the fences, SSG's plans and the centralised baseline's; SSG's are
+// replayed (the baseline's simultaneous motions are replayed in the test above).
+TEST(Manipulation, FencedRowHandsThroughTheWindows)
+{
+  ssg::WorldOptions wo;
+  wo.robots_dir = ssg_test::robotsDir();
+  wo.cache_dir = ssg_test::tempDir() + "/reach";
+  const ssg::World world = ssg::World::load(ssg_test::writeFile("fenced_row_3.yaml", ssg_bench::fencedRowScene(3)), wo);
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    for (const bool centralized : {false, true})
+    {
+      SCOPED_TRACE("seed " + std::to_string(seed) + (centralized ? ", centralized" : ", ssg"));
+      ssg::ManipulationOptions o;
+      o.motion.seed = seed;
+      o.centralized = centralized;
+      const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+      ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+      EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"f1/arm", "f2/arm", "f3/arm"}));
+      ASSERT_EQ(tp.meet_points.size(), 2u);
+      for (std::size_t k = 0; k < 2; ++k)
+      {
+        // Fence k stands at x = 1.1 (k + 0.5); its window is |y| < 0.25, 0.5 < z < 1.0.
+        const Eigen::Vector3d& m = tp.meet_points[k];
+        EXPECT_NEAR(m.x(), 1.1 * (static_cast<double>(k) + 0.5), 0.15) << "meet point " << k;
+        EXPECT_LT(std::abs(m.y()), 0.25) << "meet point " << k;
+        EXPECT_GT(m.z(), 0.5) << "meet point " << k;
+        EXPECT_LT(m.z(), 1.0) << "meet point " << k;
+      }
+      if (!centralized)
+        expectSoundPlan(world, tp, task.goal);
+    }
 }
 
 TEST(Manipulation, BadInputHasItsOwnCode)
