@@ -41,6 +41,7 @@ struct HandoffSolution
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< midpoint of the two tool points [m]
   double clearance = 0.0;                              ///< the arms' least clearance there [m]
   double travel = 0.0;                                 ///< joint travel from where the arms are [rad]
+  bool preferred = false;                              ///< solveHandoff's prefer() accepted it
 };
 
 struct Handoff

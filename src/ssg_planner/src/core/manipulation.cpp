@@ -252,7 +252,9 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     std::vector<double> goal;
     PlanResult result;
   };
-  auto moveAll = [&](std::vector<Motion>& motions, PlanResult& r) {
+  // With @p straight_known, the one arm's straight move is already known to be free in
+  // the world as it is (checked as ArmPlanner::plan checks it): it is only timed.
+  auto moveAll = [&](std::vector<Motion>& motions, PlanResult& r, bool straight_known = false) {
     const auto tm = Clock::now();
     PlanOptions o = opt.motion;
     o.seed = opt.motion.seed * 31 + tp.legs.size();
@@ -260,8 +262,17 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     {
       const std::size_t a = motions.at(0).arm;
       const std::vector<double> from = cw.configuration(collision_arm_[a]);
-      r = motion_ ? motion_(a, from, motions[0].goal, o)
-                  : ArmPlanner(cw, collision_arm_[a]).plan(from, motions[0].goal, o);
+      const ArmPlanner local(cw, collision_arm_[a]);
+      if (straight_known && !motion_)
+      {
+        r = PlanResult();
+        r.code = PlanCode::SUCCESS;
+        r.path = {from, motions[0].goal};
+        r.trajectory = local.timeParameterize(r.path, o.acceleration, o.sample_period);
+        r.planning_time = 1e-3 * ms(tm, Clock::now());
+      }
+      else
+        r = motion_ ? motion_(a, from, motions[0].goal, o) : local.plan(from, motions[0].goal, o);
       motions[0].result = r;
     }
     else
@@ -302,9 +313,9 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     t_motion += ms(tm, Clock::now());
     return r.ok();
   };
-  auto move = [&](std::size_t a, const std::vector<double>& goal_q, PlanResult& r) {
+  auto move = [&](std::size_t a, const std::vector<double>& goal_q, PlanResult& r, bool straight_known = false) {
     std::vector<Motion> one{{a, goal_q, {}}};
-    const bool ok = moveAll(one, r);
+    const bool ok = moveAll(one, r, straight_known);
     if (ok)
       r = one[0].result;
     return ok;
@@ -485,12 +496,15 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
           code = taskCode(r.code);
         }
       }
+      // A preferred handoff's two straight moves were checked in this order, the giver
+      // first (it was free of the receiver where that is), in the world as it is now.
+      const bool straight_known = sol.preferred && !receiver_first;
       for (int step = 0; step < 2 && moved && !opt.centralized; ++step)
       {
         const bool giver_now = (step == 0) != receiver_first;
-        if (giver_now && (moved = move(a, sol.giver_q, r)))
+        if (giver_now && (moved = move(a, sol.giver_q, r, straight_known)))
           addLeg(a, Leg::TRANSFER, "to meet point", r, holding);
-        else if (!giver_now && (moved = move(b, sol.receiver_q, r)))
+        else if (!giver_now && (moved = move(b, sol.receiver_q, r, straight_known)))
           addLeg(b, Leg::TRANSIT, "receive", r, Eigen::Isometry3d::Identity());
         if (!moved)
         {

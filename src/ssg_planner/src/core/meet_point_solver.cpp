@@ -185,7 +185,6 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
   const Eigen::Vector3d axis_line =
       (world.toolPose(receiver, qb0).translation() - world.toolPose(giver, qa0).translation()).normalized();
   int found = 0;
-  bool first_preferred = false;
   for (const auto& p : candidates)
   {
     ++h.tried;
@@ -302,20 +301,19 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
       sol.travel += std::abs(qa[j] - qa0[j]);
     for (std::size_t j = 0; j < qb.size(); ++j)
       sol.travel += std::abs(qb[j] - qb0[j]);
-    const bool preferred = prefer && prefer(sol);
+    sol.preferred = prefer && prefer(sol);
     h.solutions.push_back(std::move(sol));
     h.ok = true;
-    if (preferred)
+    if (h.solutions.back().preferred)
     {
       std::rotate(h.solutions.begin(), h.solutions.end() - 1, h.solutions.end());
-      first_preferred = true;
       break;
     }
     if (found >= (prefer ? std::max(o.feasible, o.prefer_tries) : o.feasible))
       break;
   }
   auto rank = [](const HandoffSolution& s) { return std::make_pair(-std::round(s.clearance * 100.0), s.travel); };
-  std::stable_sort(h.solutions.begin() + (first_preferred ? 1 : 0), h.solutions.end(),
+  std::stable_sort(h.solutions.begin() + (h.ok && h.solutions.front().preferred ? 1 : 0), h.solutions.end(),
                    [&](const HandoffSolution& x, const HandoffSolution& y) { return rank(x) < rank(y); });
   return h;
 }
