@@ -97,6 +97,22 @@ void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eig
       EXPECT_EQ(holder, leg.arm) << "a transfer leg by an arm that holds nothing";
       EXPECT_TRUE(leg.grasp.isApprox(held_in_tool, 1e-6)) << "the leg's grasp is not the one taken";
     }
+    // The moving arm's gripper touches the object only on its straight moves onto and off
+    // it: on the way to a grasp that an approach ends, and on the way home after a back
+    // off, it keeps clear of it.
+    const std::size_t index = static_cast<std::size_t>(&leg - tp.legs.data());
+    auto neighbour = [&](int step) -> std::string {
+      for (auto k = static_cast<long>(index) + step; k >= 0 && k < static_cast<long>(tp.legs.size()); k += step)
+        if (tp.legs[static_cast<std::size_t>(k)].arm == leg.arm)
+          return tp.legs[static_cast<std::size_t>(k)].purpose;
+      return "";
+    };
+    const bool keep_clear = leg.kind == ssg::Leg::TRANSIT &&
+                            (((leg.purpose == "pick" || leg.purpose == "receive") && neighbour(1) == "approach") ||
+                             (leg.purpose == "retreat" && neighbour(-1) == "back off"));
+    if (keep_clear)
+      for (const auto& g : cw.gripperOwners(arm))
+        cw.allow(g, owner, false);
     // Supports: lifting off and putting down touch the table.
     const bool on_support = leg.purpose == "lift" || leg.purpose == "place";
     std::vector<std::string> granted;
@@ -134,6 +150,8 @@ void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eig
     }
     for (const auto& g : granted)
       cw.allow(owner, g, false);
+    if (keep_clear)
+      grant();
     at[leg.arm] = tr.q.back();
     cw.setConfiguration(arm, at[leg.arm]);
   }
@@ -166,7 +184,7 @@ TEST(Manipulation, MovoHandoffOverOneHundredSeeds)
   const ssg::World world = load("movo_two_tables");
   ssg::ManipulationPlanner planner(world);
   const auto& task = world.scene().tasks.at(0);
-  int ok = 0;
+  int ok = 0, approaches = 0, back_offs = 0;
   for (std::uint64_t seed = 1; seed <= 100; ++seed)
   {
     ssg::ManipulationOptions o;
@@ -179,12 +197,21 @@ TEST(Manipulation, MovoHandoffOverOneHundredSeeds)
       continue;
     }
     ++ok;
+    for (std::size_t k = 0; k + 1 < tp.legs.size(); ++k)
+    {
+      approaches += tp.legs[k + 1].purpose == "approach";
+      back_offs += tp.legs[k].purpose == "back off";
+    }
     EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"movo/left", "movo/right"}));
     ASSERT_EQ(tp.meet_points.size(), 1u);
     SCOPED_TRACE("seed " + std::to_string(seed));
     expectSoundPlan(world, tp, task.goal);
   }
   EXPECT_GE(ok, 98);
+  // Grippers come onto the object and leave it in straight moves (the pick and the
+  // handoff; the two ways home): measured 200 approaches and 172 back offs of 200.
+  EXPECT_GE(approaches, 190);
+  EXPECT_GE(back_offs, 140);
 }
 
 TEST(Manipulation, CentralizedBaselineMovesGiverAndReceiverTogether)

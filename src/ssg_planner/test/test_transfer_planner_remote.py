@@ -40,15 +40,17 @@ class TestRemoteArmPlanners(unittest.TestCase):
             self.assertEqual(len(remote.plan.legs), len(local.plan.legs))
             # The same legs between the same configurations (grasps, meet points and place
             # come from the transfer planner; the paths between, from the arm planners, may
-            # differ by round-off in the scene they were sent).
+            # differ by round-off in the scene they were sent: an RRT that parts on one
+            # takes another way, of about the same length).
             for r, l in zip(remote.plan.legs, local.plan.legs):
                 self.assertEqual((r.arm, r.purpose), (l.arm, l.purpose))
                 self.assertEqual(r.trajectory.joint_names, l.trajectory.joint_names)
                 for end in (0, -1):
                     for x, y in zip(r.trajectory.points[end].positions, l.trajectory.points[end].positions):
                         self.assertAlmostEqual(x, y, places=6, msg=r.arm + " " + r.purpose)
-                self.assertAlmostEqual(r.trajectory.points[-1].time_from_start.to_sec(),
-                                       l.trajectory.points[-1].time_from_start.to_sec(), delta=0.5)
+                t_r = r.trajectory.points[-1].time_from_start.to_sec()
+                t_l = l.trajectory.points[-1].time_from_start.to_sec()
+                self.assertAlmostEqual(t_r, t_l, delta=0.1 * t_l, msg=r.arm + " " + r.purpose)
 
     def test_missing_arm_planners_end_the_goal_with_a_code(self):
         state, result = self.run_goal("broken/plan_transfer", goal(1))

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <set>
 #include <iomanip>
 #include <sstream>
@@ -357,20 +358,64 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       if (o.rfind("obstacle/", 0) == 0 || o.rfind("object/", 0) == 0)
         cw.allow(owner, o, on);
   };
-  // The arm's configuration with its tool 10 cm higher (world z), or 5 cm when that is
-  // out of reach or in collision, near `from`.
-  auto above = [&](std::size_t a, const std::vector<double>& from, std::vector<double>& q_up) {
+  // The arm's configuration with its tool 10 cm further along `dir` (world frame, unit),
+  // or 5 cm when that is out of reach or in collision (or the first of `distances` [m]
+  // that is not), near `from`.
+  auto shifted = [&](std::size_t a, const std::vector<double>& from, const Eigen::Vector3d& dir,
+                     std::vector<double>& q_to, int restarts = -1,
+                     const std::vector<double>& distances = {0.10, 0.05}) {
     IkOptions ik = ikOptions(a);
     ik.free_roll = false;
+    if (restarts >= 0)
+      ik.restarts = restarts;
     ik.collision_free = false;  // checked below, for the solution nearest `from`
-    for (const double lift : {0.10, 0.05})
+    for (const double d : distances)
     {
       Eigen::Isometry3d t = cw.toolPose(collision_arm_[a], from);
-      t.translation().z() += lift;
-      if (ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_up) && !cw.inCollision(collision_arm_[a], q_up))
+      t.translation() += d * dir;
+      if (ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_to) && !cw.inCollision(collision_arm_[a], q_to))
         return true;
     }
     return false;
+  };
+  auto above = [&](std::size_t a, const std::vector<double>& from, std::vector<double>& q_up) {
+    return shifted(a, from, Eigen::Vector3d::UnitZ(), q_up);
+  };
+  // Grippers touch the object only on straight moves along their approach: arm a's
+  // configuration `q_off` with its tool 10 (or 5) cm (or `distances`) from where it is at
+  // `q` along `away` (world frame, unit), clear of the object, and a straight move
+  // between the two that is free with the gripper touching the object. In the world as
+  // it is; leaves the gripper allowed to touch the object. False when there is none.
+  auto offObject = [&](std::size_t a, const std::vector<double>& q, const Eigen::Vector3d& away,
+                       std::vector<double>& q_off, const std::vector<double>& distances = {0.10, 0.05}) {
+    const int c = collision_arm_[a];
+    allowGripper(a, false);
+    bool ok = shifted(a, q, away, q_off, 0, distances);  // a short way: from q only
+    allowGripper(a, true);
+    const auto tm = Clock::now();
+    ok = ok && ArmPlanner(cw, c).straightFree(q_off, q, opt.motion);
+    t_motion += ms(tm, Clock::now());
+    return ok;
+  };
+  // Against the tool's approach at q.
+  auto back = [&](std::size_t a, const std::vector<double>& q) {
+    return Eigen::Vector3d(-(cw.toolPose(collision_arm_[a], q).linear() * approach_[a]));
+  };
+  // Arm a, which has just let go of the object, goes home: straight off the object along
+  // `away` first, then home with its gripper clear of it (or, when it cannot back off,
+  // home directly, its gripper free to leave the object it touches).
+  auto goHome = [&](std::size_t a, const Eigen::Vector3d& away, PlanResult& r) {
+    std::vector<double> q_off;
+    if (offObject(a, cw.configuration(collision_arm_[a]), away, q_off) && move(a, q_off, r, true))
+    {
+      addLeg(a, Leg::TRANSIT, "back off", r, Eigen::Isometry3d::Identity());
+      allowGripper(a, false);
+    }
+    const bool ok = move(a, home_[a], r);
+    if (ok)
+      addLeg(a, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
+    allowGripper(a, false);
+    return ok;
   };
 
   // Stage 2: the primitive tasks (Algorithm 2, lines 6-7).
@@ -398,13 +443,38 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     cw.setConfiguration(c_first, q_now);
     return up;
   };
-  if (!solveTool(first, start_pose, toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX()), q,
-                 lifts ? std::function<bool(const std::vector<double>&)>(liftable) : nullptr))
-    return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[first].id + " cannot grasp " + object +
-                                                (lifts ? " and lift it" : ""));
-  if (!move(first, q, r))
+  // The grasp: one with a clear straight approach of 10 cm when there is one (the arm
+  // comes to it with its gripper clear of the object), else any.
+  const Eigen::Isometry3d tool_in_object = toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX());
+  std::vector<double> q_pre, pre_for;  // the approach found, and the grasp it approaches
+  bool pick_approach = solveTool(first, start_pose, tool_in_object, q, [&](const std::vector<double>& g) {
+    const bool ok = (!lifts || liftable(g)) && offObject(first, g, back(first, g), q_pre, {0.10});
+    if (ok)
+      pre_for = g;
+    return ok;
+  });
+  if (pick_approach && pre_for != q)
+    pick_approach = offObject(first, q, back(first, q), q_pre, {0.10});
+  if (!pick_approach)
+  {
+    if (!solveTool(first, start_pose, tool_in_object, q,
+                   lifts ? std::function<bool(const std::vector<double>&)>(liftable) : nullptr))
+      return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[first].id + " cannot grasp " + object +
+                                                  (lifts ? " and lift it" : ""));
+    pick_approach = offObject(first, q, back(first, q), q_pre);
+  }
+  // To the grasp, the last of the way the straight approach (when there is one).
+  allowGripper(first, !pick_approach);
+  if (!move(first, pick_approach ? q_pre : q, r))
     return finish(taskCode(r.code), world_.arms()[first].id + " pick: " + r.message);
   addLeg(first, Leg::TRANSIT, "pick", r, Eigen::Isometry3d::Identity());
+  allowGripper(first, true);
+  if (pick_approach)
+  {
+    if (!move(first, q, r, true))
+      return finish(taskCode(r.code), world_.arms()[first].id + " approach: " + r.message);
+    addLeg(first, Leg::TRANSIT, "approach", r, Eigen::Isometry3d::Identity());
+  }
   const Eigen::Isometry3d grasp_first = cw.toolPose(c_first, q).inverse() * start_pose;
   cw.attach(c_first, object, body->shape, grasp_first);
   tp.events.push_back({GraspEvent::GRASP, static_cast<int>(first), time});
@@ -450,17 +520,43 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
                                                 ho.candidates, planar(a) && planar(b));
     if (planar(a) || planar(b))
       ho.position_tolerance = 5e-3;
+    // The receiver takes the object with a straight approach, from `pre` (its gripper
+    // clear of the object there and on the way to it), when it can; else it goes
+    // straight to the handoff, its gripper free to touch the object. With the giver at
+    // the handoff. (Found once per handoff.)
+    std::map<std::vector<double>, std::vector<double>> pre_of;  // receiver_q -> pre, or empty
+    const auto receiverPre = [&](const HandoffSolution& sol) -> const std::vector<double>& {
+      auto it = pre_of.find(sol.receiver_q);
+      if (it == pre_of.end())
+      {
+        const std::vector<double> qa_now = cw.configuration(ca);
+        cw.setConfiguration(ca, sol.giver_q);
+        std::vector<double> pre;
+        if (!offObject(b, sol.receiver_q, back(b, sol.receiver_q), pre))
+          pre.clear();
+        cw.setConfiguration(ca, qa_now);
+        it = pre_of.emplace(sol.receiver_q, pre).first;
+      }
+      return it->second;
+    };
     // Of the feasible handoffs, one that both arms reach in a straight line is taken
     // first when there is one (the giver with the receiver where it is, the receiver
-    // with the giver at the handoff): no search, and shorter motions.
-    // (Where the two arms are before the handoff; solveHandoff puts them back there.)
+    // with the giver at the handoff, to where it approaches from): no search, and
+    // shorter motions. Until the receiver approaches, its gripper stays clear of the
+    // object. (Where the two arms are before the handoff; solveHandoff puts them back there.)
     const std::vector<double> qa_before = cw.configuration(ca), qb_before = cw.configuration(cb);
     const auto straight = [&](const HandoffSolution& sol) {
-      if (!ArmPlanner(cw, ca).straightFree(qa_before, sol.giver_q, opt.motion))
+      allowGripper(b, false);
+      bool ok = ArmPlanner(cw, ca).straightFree(qa_before, sol.giver_q, opt.motion);
+      allowGripper(b, true);
+      if (!ok)
         return false;
+      const std::vector<double>& pre = receiverPre(sol);
+      allowGripper(b, pre.empty());
       cw.setConfiguration(ca, sol.giver_q);
-      const bool ok = ArmPlanner(cw, cb).straightFree(qb_before, sol.receiver_q, opt.motion);
+      ok = ArmPlanner(cw, cb).straightFree(qb_before, pre.empty() ? sol.receiver_q : pre, opt.motion);
       cw.setConfiguration(ca, qa_before);
+      allowGripper(b, true);
       return ok;
     };
     const Handoff h = solveHandoff(cw, ca, cb, candidates, ho, straight);
@@ -479,12 +575,17 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     TaskCode code = TaskCode::NO_MEET_POINT;
     for (const auto& sol : h.solutions)
     {
+      const std::vector<double>& pre = receiverPre(sol);
+      allowGripper(b, false);  // (as the giver comes)
       const bool receiver_first = cw.inCollision(ca, sol.giver_q);
+      const bool approach = !pre.empty();
+      const std::vector<double>& receive_q = approach ? pre : sol.receiver_q;
+      allowGripper(b, !approach);
       bool moved = true;
       if (opt.centralized)
       {
         // Both arms to the handoff at once, in the composite space.
-        std::vector<Motion> both{{a, sol.giver_q, {}}, {b, sol.receiver_q, {}}};
+        std::vector<Motion> both{{a, sol.giver_q, {}}, {b, receive_q, {}}};
         if ((moved = moveAll(both, r)))
         {
           addLeg(a, Leg::TRANSFER, "to meet point", both[0].result, holding, false);
@@ -502,14 +603,29 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       for (int step = 0; step < 2 && moved && !opt.centralized; ++step)
       {
         const bool giver_now = (step == 0) != receiver_first;
+        // The receiver's gripper keeps clear of the object but for its last straight move
+        // onto it (without an approach: all of its way, and then while it waits there).
+        allowGripper(b, !approach && (!giver_now || receiver_first));
         if (giver_now && (moved = move(a, sol.giver_q, r, straight_known)))
           addLeg(a, Leg::TRANSFER, "to meet point", r, holding);
-        else if (!giver_now && (moved = move(b, sol.receiver_q, r, straight_known)))
+        else if (!giver_now && (moved = move(b, receive_q, r, straight_known)))
           addLeg(b, Leg::TRANSIT, "receive", r, Eigen::Isometry3d::Identity());
         if (!moved)
         {
           failure = world_.arms()[giver_now ? a : b].id + (giver_now ? " to the meet point: " : " to receive: ") +
                     r.message;
+          code = taskCode(r.code);
+        }
+      }
+      allowGripper(b, true);
+      // The approach (checked with the giver at the handoff, where it is now).
+      if (moved && approach)
+      {
+        if ((moved = move(b, sol.receiver_q, r, true)))
+          addLeg(b, Leg::TRANSIT, "approach", r, Eigen::Isometry3d::Identity());
+        else
+        {
+          failure = world_.arms()[b].id + " approach: " + r.message;
           code = taskCode(r.code);
         }
       }
@@ -534,12 +650,9 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     cw.attach(cb, object, body->shape, holding);
     tp.events.push_back({GraspEvent::GRASP, static_cast<int>(b), time});
     tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(a), time});
-    // The giver goes home (its gripper may leave the object it touches).
-    allowGripper(a, true);
-    if (!move(a, home_[a], r))
+    // The giver goes home, backing off against its approach first.
+    if (!goHome(a, back(a, hs.giver_q), r))
       return finish(taskCode(r.code), world_.arms()[a].id + " retreat: " + r.message);
-    addLeg(a, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
-    allowGripper(a, false);
     cw.revokeAllowed(hands);
   }
 
@@ -590,10 +703,9 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   }
   cw.detach(cl, true);
   tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(last), time});
-  allowGripper(last, true);
-  if (!move(last, home_[last], r))
+  // Home, up off the object first (a planar arm backs off in its plane).
+  if (!goHome(last, planar(last) ? back(last, cw.configuration(cl)) : Eigen::Vector3d::UnitZ(), r))
     return finish(taskCode(r.code), world_.arms()[last].id + " retreat: " + r.message);
-  addLeg(last, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
 
   return finish(TaskCode::SUCCESS, std::to_string(tp.sequence.size()) + " arms, " +
                                        std::to_string(tp.meet_points.size()) + " handoffs, " +
