@@ -102,6 +102,46 @@ TEST_F(Planar3, PlansAroundAWallOverSeeds)
   EXPECT_GE(ok, 29);
 }
 
+// Time parameterisation: through a gentle corner with room around it the motion blends
+// (sooner than stopping there, within the velocity and acceleration limits, and still
+// collision-free); where an obstacle leaves no room at the corner, it stops there, and
+// the timing is the stop-at-every-waypoint one.
+TEST_F(Planar3, TimingBlendsCornersThatTheCertificateClears)
+{
+  ssg::ArmPlanner planner(world, arm);
+  ssg::PlanOptions o;
+  o.acceleration = 4.0;
+  // Folded, the arm turns about its base behind the wall (x < 0.4), with a small bend.
+  const std::vector<std::vector<double>> path = {{2.0, 2.4, 0.0}, {2.6, 2.3, 0.0}, {3.0, 2.4, 0.0}};
+  ASSERT_TRUE(planner.straightFree(path[0], path[1], o) && planner.straightFree(path[1], path[2], o));
+  const auto& m = world.armModel(arm);
+  const ssg::Trajectory stops = ssg::timePath(path, m.jointNames(), m.limits(), o.acceleration, o.sample_period);
+  const ssg::Trajectory blended = planner.timeParameterize(path, o);
+  EXPECT_LT(blended.duration(), stops.duration() - 0.05);
+  expectSound(world, arm, blended, path.front(), path.back());
+  for (std::size_t k = 1; k + 1 < blended.q.size(); ++k)
+  {
+    const double h = blended.t[k] - blended.t[k - 1];
+    ASSERT_NEAR(blended.t[k + 1] - blended.t[k], h, 1e-9);  // uniform samples
+    for (std::size_t j = 0; j < m.dof(); ++j)
+      EXPECT_LE(std::abs(blended.q[k + 1][j] - 2 * blended.q[k][j] + blended.q[k - 1][j]) / (h * h),
+                o.acceleration * (1 + 1e-6))
+          << "joint " << j << " accelerates too hard at t " << blended.t[k];
+  }
+  // An obstacle just clear of the arm's tip at the corner (1 to 2 mm): no room to cut it.
+  const Eigen::Vector3d tip = world.toolPose(arm, path[1]).translation();
+  for (double dz = 0.1; dz > 0.0; dz -= 0.001)
+  {
+    world.addObstacle(box("post", tip + Eigen::Vector3d(0.0, 0.0, dz), {0.02, 0.02, 0.02}));
+    if (world.clearance(arm, path[1]) < 0.002)
+      break;
+  }
+  ASSERT_TRUE(planner.valid(path[1]));
+  ASSERT_GT(world.clearance(arm, path[1]), 0.0005);
+  const ssg::Trajectory tight = planner.timeParameterize(path, o);
+  EXPECT_NEAR(tight.duration(), stops.duration(), 1e-9);
+}
+
 TEST_F(Planar3, SameSeedSamePath)
 {
   ssg::ArmPlanner planner(world, arm);

@@ -119,10 +119,10 @@ public:
   /// as plan() checks motions).
   bool straightFree(const std::vector<double>& start, const std::vector<double>& goal,
                     const PlanOptions& options) const;
-  /// Times a joint path: straight segments with a trapezoidal speed profile each,
-  /// within the URDF velocity limits and @p acceleration, sampled every @p period.
-  Trajectory timeParameterize(const std::vector<std::vector<double>>& path, double acceleration,
-                              double period) const;
+  /// Times a joint path (timePath) within the URDF velocity limits and the options'
+  /// acceleration, sampled every sample_period, blending through the corners that this
+  /// arm's motion certificate clears (with clearances up to clearance_cap).
+  Trajectory timeParameterize(const std::vector<std::vector<double>>& path, const PlanOptions& options) const;
 
 private:
   /// The certificate of this arm's motion checks.
@@ -130,9 +130,15 @@ private:
   const CollisionWorld& world_;
   int arm_;
 };
-/// Times a joint path (ArmPlanner::timeParameterize) for joints with @p limits.
+/// Times a joint path for joints with @p limits: each segment straight at the speed of
+/// its slowest joint, with parabolic blends at @p acceleration between segments. It
+/// starts and ends at rest and stops at each inner waypoint, except where the
+/// @p certificate (when given; clearances computed up to @p cap) clears a blend that cuts
+/// the corner (see arm_planner.cpp). Sampled every @p period, first and last waypoint
+/// exactly.
 Trajectory timePath(const std::vector<std::vector<double>>& path, const std::vector<std::string>& joint_names,
-                    const std::vector<JointLimits>& limits, double acceleration, double period);
+                    const std::vector<JointLimits>& limits, double acceleration, double period,
+                    const Certificate* certificate = nullptr, double cap = 0.0);
 
 /// The centralised baseline: several arms planned together in their composite joint
 /// space, with the same collision checker (for the benchmark and `--baseline centralized`).

@@ -269,7 +269,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
         r = PlanResult();
         r.code = PlanCode::SUCCESS;
         r.path = {from, motions[0].goal};
-        r.trajectory = local.timeParameterize(r.path, o.acceleration, o.sample_period);
+        r.trajectory = local.timeParameterize(r.path, o);
         r.planning_time = 1e-3 * ms(tm, Clock::now());
       }
       else
@@ -388,6 +388,9 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // it is; leaves the gripper allowed to touch the object. False when there is none.
   auto offObject = [&](std::size_t a, const std::vector<double>& q, const Eigen::Vector3d& away,
                        std::vector<double>& q_off, const std::vector<double>& distances = {0.10, 0.05}) {
+    allowGripper(a, true);
+    if (planar(a))
+      return false;  // a planar arm's IK is position only: no straight approach to offer
     const int c = collision_arm_[a];
     allowGripper(a, false);
     bool ok = shifted(a, q, away, q_off, 0, distances);  // a short way: from q only
@@ -447,7 +450,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // comes to it with its gripper clear of the object), else any.
   const Eigen::Isometry3d tool_in_object = toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX());
   std::vector<double> q_pre, pre_for;  // the approach found, and the grasp it approaches
-  bool pick_approach = solveTool(first, start_pose, tool_in_object, q, [&](const std::vector<double>& g) {
+  bool pick_approach = !planar(first) && solveTool(first, start_pose, tool_in_object, q, [&](const std::vector<double>& g) {
     const bool ok = (!lifts || liftable(g)) && offObject(first, g, back(first, g), q_pre, {0.10});
     if (ok)
       pre_for = g;

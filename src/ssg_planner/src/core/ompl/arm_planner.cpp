@@ -396,7 +396,7 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
   if (!solveJointSpace(model.limits(), [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); },
                        certificate(), start, goal, o, t0, r.path))
     return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
-  r.trajectory = timeParameterize(r.path, o.acceleration, o.sample_period);
+  r.trajectory = timeParameterize(r.path, o);
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " waypoints");
 }
 
@@ -523,74 +523,187 @@ PlanResult ArmPlanner::planToPose(const std::vector<double>& start, const Eigen:
   return plan(start, q, options);
 }
 
-Trajectory ArmPlanner::timeParameterize(const std::vector<std::vector<double>>& path, double acceleration,
-                                        double period) const
+Trajectory ArmPlanner::timeParameterize(const std::vector<std::vector<double>>& path, const PlanOptions& o) const
 {
   const ArmModel& model = world_.armModel(arm_);
-  return timePath(path, model.jointNames(), model.limits(), acceleration, period);
+  if (path.size() < 3)  // no corner to blend through
+    return timePath(path, model.jointNames(), model.limits(), o.acceleration, o.sample_period);
+  const Certificate cert = certificate();
+  return timePath(path, model.jointNames(), model.limits(), o.acceleration, o.sample_period, &cert,
+                  o.clearance_cap);
 }
 
-Trajectory timePath(const std::vector<std::vector<double>>& path, const std::vector<std::string>& joint_names,
-                    const std::vector<JointLimits>& limits, double acceleration, double period)
+namespace
+{
+/// One corner of a timed path (a waypoint): the half-widths of the blends that end the
+/// segment before it and start the one after it, and whether the two are one blend
+/// through the corner (else the motion stops there).
+struct Corner
+{
+  double tau_in = 0.0, tau_out = 0.0;
+  bool smooth = false;
+};
+}  // namespace
+
+Trajectory timePath(const std::vector<std::vector<double>>& path_in, const std::vector<std::string>& joint_names,
+                    const std::vector<JointLimits>& limits, double acceleration, double period,
+                    const Certificate* cert, double cap)
 {
   Trajectory tr;
   tr.joint_names = joint_names;
-  if (path.empty())
+  if (path_in.empty())
     return tr;
-  tr.t.push_back(0.0);
-  tr.q.push_back(path.front());
-  double t_start = 0.0;
-  for (std::size_t k = 1; k < path.size(); ++k)
+  // Linear segments at the speed of their slowest joint, with parabolic blends (at the
+  // acceleration limit) at their ends: from rest, through each corner that the
+  // certificate clears, to rest. A blend through corner p between segment velocities
+  // v_in and v_out stays within |q_j - p_j| <= tau max(|v_in_j|, |v_out_j|) of it, so it
+  // is free when every channel's clearance at p exceeds sum_j radii_cj of that; other
+  // corners are stops (the motion follows the path exactly there).
+  std::vector<std::vector<double>> path{path_in.front()};
+  for (std::size_t k = 1; k < path_in.size(); ++k)
   {
-    const auto& a = path[k - 1];
-    const auto& b = path[k];
-    // Path parameter s in [0, 1] along the segment: the slowest joint bounds its rates.
-    double v = std::numeric_limits<double>::infinity(), acc = v;
-    for (std::size_t j = 0; j < a.size(); ++j)
+    double d = 0.0;
+    for (std::size_t j = 0; j < path_in[k].size(); ++j)
+      d = std::max(d, std::abs(path_in[k][j] - path.back()[j]));
+    if (d > 1e-12)
+      path.push_back(path_in[k]);  // repeated waypoints dropped
+  }
+  const std::size_t m = path.size() - 1, n = path.front().size();
+  if (m == 0)
+  {
+    tr.t.push_back(0.0);
+    tr.q.push_back(path.front());
+    return tr;
+  }
+  auto vmax = [&](std::size_t j) { return limits[j].velocity > 0 ? limits[j].velocity : 1.0; };
+  std::vector<double> T(m, 0.0);  // segment durations at cruise speed
+  for (std::size_t k = 0; k < m; ++k)
+    for (std::size_t j = 0; j < n; ++j)
+      T[k] = std::max(T[k], std::abs(path[k + 1][j] - path[k][j]) / vmax(j));
+  std::vector<Corner> corners(m + 1);
+  auto velocity = [&](std::size_t k, std::size_t j) { return (path[k + 1][j] - path[k][j]) / T[k]; };
+  // Corner k's blends at the current speeds: one through it (smooth) or stop.
+  auto blendAt = [&](std::size_t k) {
+    Corner& c = corners[k];
+    double dv = 0.0;
+    c.tau_in = c.tau_out = 0.0;
+    for (std::size_t j = 0; j < n; ++j)
     {
-      const double d = std::abs(b[j] - a[j]);
-      if (d < 1e-12)
-        continue;
-      const double vmax = limits[j].velocity > 0 ? limits[j].velocity : 1.0;
-      v = std::min(v, vmax / d);
-      acc = std::min(acc, acceleration / d);
+      const double vi = k > 0 ? velocity(k - 1, j) : 0.0, vo = k < m ? velocity(k, j) : 0.0;
+      dv = std::max(dv, std::abs(vo - vi));
+      c.tau_in = std::max(c.tau_in, std::abs(vi) / (2 * acceleration));
+      c.tau_out = std::max(c.tau_out, std::abs(vo) / (2 * acceleration));
     }
-    if (!std::isfinite(v))
-      continue;  // a repeated waypoint
-    double t_acc, total;
-    if (v * v / acc >= 1.0)
+    if (c.smooth)
+      c.tau_in = c.tau_out = dv / (2 * acceleration);
+  };
+  // Whether the certificate clears the blend through inner corner k at the current speeds.
+  std::vector<std::vector<double>> clear(m + 1);  // the channels' clearances at the corner
+  auto cleared = [&](std::size_t k) {
+    const double tau = corners[k].tau_in;
+    for (std::size_t ch = 0; ch < clear[k].size(); ++ch)
     {
-      t_acc = std::sqrt(1.0 / acc);  // triangle: never reaches v
-      total = 2 * t_acc;
-      v = acc * t_acc;
+      double sweep = 0.0;
+      for (std::size_t j = 0; j < n; ++j)
+        sweep += cert->radii[ch][j] * std::max(std::abs(velocity(k - 1, j)), std::abs(velocity(k, j)));
+      if (tau * sweep >= clear[k][ch])
+        return false;
     }
-    else
+    return true;
+  };
+  // Blends go through the inner corners that the certificate clears at the cruise
+  // speeds, where each fits in half of either segment (else a stop is faster).
+  for (std::size_t k = 1; cert && k < m; ++k)
+  {
+    std::vector<double> bounds(cert->radii.size(), cap);
+    if (cert->clearance(path[k], bounds) <= 0.0)
+      continue;
+    clear[k] = std::move(bounds);
+    corners[k].smooth = true;
+    blendAt(k);
+    corners[k].smooth = cleared(k) && corners[k].tau_in <= 0.5 * std::min(T[k - 1], T[k]);
+  }
+  // Each segment must hold the blends at its two ends: the ones that do not slow down,
+  // which can change the blends (a smooth corner that the certificate no longer clears
+  // becomes a stop). Where both ends stop, the blends' need scales as 1 / T, and the
+  // geometric mean is the shortest T that holds them (the trapezoid, or the triangle).
+  for (int round = 0;; ++round)
+  {
+    for (std::size_t k = 0; k <= m; ++k)
     {
-      t_acc = v / acc;
-      total = 1.0 / v + t_acc;
+      blendAt(k);
+      if (corners[k].smooth && !cleared(k))
+      {
+        corners[k].smooth = false;
+        blendAt(k);
+      }
     }
-    auto s_at = [&](double t) {
-      if (t < t_acc)
-        return 0.5 * acc * t * t;
-      if (t > total - t_acc)
-        return 1.0 - 0.5 * acc * (total - t) * (total - t);
-      return 0.5 * acc * t_acc * t_acc + v * (t - t_acc);
-    };
-    const int steps = std::max(1, static_cast<int>(std::ceil(total / period)));
-    for (int i = 1; i <= steps; ++i)
+    bool ok = true;
+    for (std::size_t k = 0; k < m; ++k)
     {
-      const double t = total * i / steps;
-      const double s = i == steps ? 1.0 : s_at(t);
-      std::vector<double> q(a.size());
-      for (std::size_t j = 0; j < a.size(); ++j)
-        q[j] = a[j] + s * (b[j] - a[j]);
-      tr.t.push_back(t_start + t);
-      tr.q.push_back(q);
+      const double need = corners[k].tau_out + corners[k + 1].tau_in;
+      if (need > T[k] * (1 + 1e-9))
+      {
+        T[k] = std::sqrt(T[k] * need) * (1 + 1e-9);
+        ok = false;
+      }
     }
-    t_start += total;
+    if (ok || round > 1000)
+      break;
+    if (round == 100)
+      for (auto& c : corners)
+        c.smooth = false;  // blends that do not settle: stops everywhere (they settle at once)
+  }
+  // Nominal times at which the linear motion passes each waypoint.
+  // (At a stop, the time of rest between the two blends; after the last waypoint, none.)
+  std::vector<double> S(m, 0.0);
+  S[0] = corners[0].tau_out;
+  for (std::size_t k = 1; k < m; ++k)
+    S[k] = S[k - 1] + T[k - 1] + (corners[k].smooth ? 0.0 : corners[k].tau_in + corners[k].tau_out);
+  const double total = S[m - 1] + T[m - 1] + corners[m].tau_in;
+  // Position at time t: on segment k (from its start blend to its end blend), or in the
+  // blend around corner k.
+  std::vector<double> q(n);
+  auto at = [&](double t) {
+    std::size_t k = 0;
+    while (k + 1 < m && t > S[k + 1] - (corners[k + 1].smooth ? 0.0 : corners[k + 1].tau_out))
+      ++k;
+    // Segment k's nominal arrival at its end: S[k] + T[k].
+    const double t_start = S[k], t_end = S[k] + T[k];
+    const Corner &c0 = corners[k], &c1 = corners[k + 1];
+    for (std::size_t j = 0; j < n; ++j)
+    {
+      const double v = velocity(k, j);
+      const double vi = k > 0 ? velocity(k - 1, j) : 0.0;
+      const double vo = k + 1 < m ? velocity(k + 1, j) : 0.0;
+      if (t < t_start + c0.tau_out && c0.tau_out > 0.0)
+      {
+        // The blend into segment k, around its start.
+        const double u = t - t_start, in = c0.smooth ? vi : 0.0;
+        q[j] = path[k][j] + in * u + (v - in) * (u + c0.tau_out) * (u + c0.tau_out) / (4 * c0.tau_out);
+      }
+      else if (t > t_end - c1.tau_in && c1.tau_in > 0.0)
+      {
+        // The blend out of segment k, around its end.
+        const double u = t - t_end, out = c1.smooth ? vo : 0.0;
+        const double uu = std::min(u, c1.tau_in);
+        q[j] = path[k + 1][j] + v * uu + (out - v) * (uu + c1.tau_in) * (uu + c1.tau_in) / (4 * c1.tau_in);
+      }
+      else
+        q[j] = path[k][j] + v * (t - t_start);
+    }
+    return q;
+  };
+  const int steps = std::max(1, static_cast<int>(std::ceil(total / period)));
+  for (int i = 0; i <= steps; ++i)
+  {
+    const double t = total * i / steps;
+    tr.t.push_back(t);
+    tr.q.push_back(i == 0 ? path.front() : i == steps ? path.back() : at(t));
   }
   return tr;
 }
+
 CompositePlanner::CompositePlanner(CollisionWorld& world, std::vector<int> arms) : world_(world), arms_(std::move(arms))
 {
   for (int a : arms_)
@@ -706,7 +819,7 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
   std::vector<std::string> names;
   for (int a : arms_)
     names.insert(names.end(), world_.armModel(a).jointNames().begin(), world_.armModel(a).jointNames().end());
-  r.trajectory = timePath(r.path, names, limits, o.acceleration, o.sample_period);
+  r.trajectory = timePath(r.path, names, limits, o.acceleration, o.sample_period, &cert, o.clearance_cap);
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " composite waypoints");
 }
 }  // namespace ssg
