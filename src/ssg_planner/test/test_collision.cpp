@@ -178,7 +178,7 @@ TEST_F(PlanarPair, CapsuleBoxTestsMatchADenseSearch)
 
 namespace
 {
-/// The MOVO at home before a table and a box, the left arm holding a cylinder.
+/// The MOVO at home before a table, a box and a cylinder, the left arm holding a cylinder.
 struct MovoScene : ::testing::Test
 {
   ssg::CollisionWorld world;
@@ -198,6 +198,13 @@ struct MovoScene : ::testing::Test
     post.shape.dimensions = {0.1, 0.1, 0.6};
     post.pose = at(0.55, 0.45, 1.0, 0.4);
     world.addObstacle(post);
+    ssg::Obstacle bottle = table;  // (cylinders against cylinders, capsules and boxes)
+    bottle.id = "bottle";
+    bottle.shape.type = ssg::Shape::CYLINDER;
+    bottle.shape.dimensions = {0.04, 0.3};
+    bottle.pose = at(0.6, -0.3, 0.9, 0.3);
+    bottle.pose.linear() = bottle.pose.linear() * Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    world.addObstacle(bottle);
     ssg::Shape can;
     can.type = ssg::Shape::CYLINDER;
     can.dimensions = {0.035, 0.12};

@@ -47,7 +47,7 @@ struct PlanOptions
   /// False: every state at `resolution` along the move (OMPL's discrete validator).
   bool swept_checks = true;
   double clearance_cap = 0.1;        ///< clearance computed up to this much [m]
-  double range = 2.0;                ///< the planner's longest tree edge [rad]; 0: OMPL's default
+  double range = 1.5;                ///< the planner's longest tree edge [rad]; 0: OMPL's default
   double acceleration = 1.0;         ///< joint acceleration limit [rad/s^2]
   double sample_period = 0.05;       ///< time between trajectory points [s]
 };

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -122,8 +123,9 @@ public:
   /// Colliding owner pairs of arm @p arm at @p q, for messages and tests.
   std::vector<std::pair<std::string, std::string>> contacts(int arm, const std::vector<double>& q) const;
   /// Least distance from arm @p arm at @p q (links and held object) to everything it may
-  /// not touch [m]; 0 when in contact.
-  double clearance(int arm, const std::vector<double>& q) const;
+  /// not touch [m], exact; 0 when in contact; @p cap when it is at least that.
+  double clearance(int arm, const std::vector<double>& q,
+                   double cap = std::numeric_limits<double>::infinity()) const;
   /// For certified motion checks: -1 when arm @p arm at @p q touches anything it may not,
   /// else a lower bound on its clearance() that is at most @p cap [m] (0 when it is free
   /// but too close to bound). Cheaper than clearance(); with @p cap 0, inCollision().

@@ -548,9 +548,34 @@ struct CollisionWorld::Impl
         pose(const_cast<Arm&>(arms[i]), arms[i].q);
   }
 
+  /// Half extents of the box that holds a box or a cylinder, in its frame (tf).
+  static Eigen::Vector3d boxOf(const Element& e)
+  {
+    return e.kind == Element::BOX ? e.box_half : Eigen::Vector3d(e.radius, e.radius, e.half_length);
+  }
+
+  /// A lower bound on the distance between the boxes that hold two boxes or cylinders:
+  /// their largest gap along the six face normals (separating axes); <= 0 when those do
+  /// not separate them.
+  static double boxGap(const Element& x, const Element& y)
+  {
+    const Eigen::Matrix3d &ra = x.tf.linear(), &rb = y.tf.linear();
+    const Eigen::Vector3d ha = boxOf(x), hb = boxOf(y), d = y.c - x.c;
+    const Eigen::Matrix3d ab = ra.transpose() * rb;  // y's axes in x's frame
+    double gap = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i)
+    {
+      // x's axis i, then y's axis i.
+      gap = std::max(gap, std::abs(ra.col(i).dot(d)) - ha[i] - ab.row(i).cwiseAbs().dot(hb));
+      gap = std::max(gap, std::abs(rb.col(i).dot(d)) - hb[i] - ab.col(i).cwiseAbs().dot(ha));
+    }
+    return gap;
+  }
+
   /// A lower bound on the distance between two elements (negative: they overlap), and
   /// whether it is exact. Round-round, round-box and sphere-cylinder are exact; the
-  /// rest use bounding capsules (0 when nothing is known, for the octree).
+  /// rest use bounding capsules and the boxes that hold them (0 when nothing is known,
+  /// for the octree).
   static double bound(const Element& x, const Element& y, bool& exact)
   {
     using K = Element::Kind;
@@ -563,7 +588,8 @@ struct CollisionWorld::Impl
     {
       // x's segment (exact when x is round) against the box.
       exact = x.kind == K::ROUND;
-      return segmentBoxDistance(x.c, x.u, y.tf, y.box_half) - x.radius;
+      const double v = segmentBoxDistance(x.c, x.u, y.tf, y.box_half) - x.radius;
+      return exact ? v : std::max(v, boxGap(x, y));
     }
     if (x.kind == K::CYLINDER && y.kind == K::ROUND)
       return bound(y, x, exact);
@@ -577,7 +603,13 @@ struct CollisionWorld::Impl
       return (out > 0.0 ? out : std::max(radial, axial)) - x.radius;
     }
     exact = x.kind == K::ROUND && y.kind == K::ROUND;
-    return segmentDistance(x.c, x.u, y.c, y.u) - x.radius - y.radius;
+    const double v = segmentDistance(x.c, x.u, y.c, y.u) - x.radius - y.radius;
+    if (exact)
+      return v;
+    // A cylinder: also the box that holds it (its capsule overshoots its flat ends).
+    if (x.kind == K::ROUND)
+      return std::max(v, segmentBoxDistance(x.c, x.u, y.tf, boxOf(y)) - x.radius);
+    return std::max(v, boxGap(x, y));
   }
 
   static bool fclCollide(const Element& x, const Element& y)
@@ -1249,13 +1281,13 @@ std::vector<std::pair<std::string, std::string>> CollisionWorld::contacts(int a,
   return out;
 }
 
-double CollisionWorld::clearance(int a, const std::vector<double>& q) const
+double CollisionWorld::clearance(int a, const std::vector<double>& q, double cap) const
 {
   Impl& w = *impl_;
   w.poseOthers(a);
   Impl::Arm& arm = w.arms.at(a);
   w.pose(arm, q);
-  double best = std::numeric_limits<double>::infinity();
+  double best = cap;
   auto own = [&](const Impl::Element& x) {
     w.forEachOther(a, x.lo, x.hi, best, [&](const Impl::Element& y) {
       best = w.distance(x, y, best);

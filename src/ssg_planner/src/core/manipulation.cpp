@@ -360,20 +360,38 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   };
   // The arm's configuration with its tool 10 cm further along `dir` (world frame, unit),
   // or 5 cm when that is out of reach or in collision (or the first of `distances` [m]
-  // that is not), near `from`.
+  // that is not), near `from`, such that the straight joint move between the two moves
+  // the tool straight: at its quarters, within 5 mm of the line and turned by at most
+  // 0.1 rad (an IK solution across a wrist flip would sweep the gripper around).
   auto shifted = [&](std::size_t a, const std::vector<double>& from, const Eigen::Vector3d& dir,
                      std::vector<double>& q_to, int restarts = -1,
                      const std::vector<double>& distances = {0.10, 0.05}) {
+    const int c = collision_arm_[a];
     IkOptions ik = ikOptions(a);
     ik.free_roll = false;
     if (restarts >= 0)
       ik.restarts = restarts;
-    ik.collision_free = false;  // checked below, for the solution nearest `from`
+    ik.collision_free = false;  // checked in `along`
+    const Eigen::Isometry3d t0 = cw.toolPose(c, from);
     for (const double d : distances)
     {
-      Eigen::Isometry3d t = cw.toolPose(collision_arm_[a], from);
+      Eigen::Isometry3d t = t0;
       t.translation() += d * dir;
-      if (ArmPlanner(cw, collision_arm_[a]).ik(t, from, ik, q_to) && !cw.inCollision(collision_arm_[a], q_to))
+      const auto along = [&](const std::vector<double>& q) {
+        std::vector<double> x(q.size());
+        for (const double f : {0.25, 0.5, 0.75})
+        {
+          for (std::size_t j = 0; j < q.size(); ++j)
+            x[j] = from[j] + f * (q[j] - from[j]);
+          const Eigen::Isometry3d tx = cw.toolPose(c, x);
+          const Eigen::Vector3d off = tx.translation() - t0.translation();
+          if ((off - off.dot(dir) * dir).norm() > 0.02 ||
+              Eigen::AngleAxisd(t0.linear().transpose() * tx.linear()).angle() > 0.2)
+            return false;
+        }
+        return !cw.inCollision(c, q);
+      };
+      if (ArmPlanner(cw, c).ik({t}, from, ik, q_to, along))
         return true;
     }
     return false;
@@ -405,11 +423,12 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     return Eigen::Vector3d(-(cw.toolPose(collision_arm_[a], q).linear() * approach_[a]));
   };
   // Arm a, which has just let go of the object, goes home: straight off the object along
-  // `away` first, then home with its gripper clear of it (or, when it cannot back off,
-  // home directly, its gripper free to leave the object it touches).
+  // `away` first (20 cm, else 10 or 5: the further, the freer the way home), then home
+  // with its gripper clear of it (or, when it cannot back off, home directly, its gripper
+  // free to leave the object it touches).
   auto goHome = [&](std::size_t a, const Eigen::Vector3d& away, PlanResult& r) {
     std::vector<double> q_off;
-    if (offObject(a, cw.configuration(collision_arm_[a]), away, q_off) && move(a, q_off, r, true))
+    if (offObject(a, cw.configuration(collision_arm_[a]), away, q_off, {0.20, 0.10, 0.05}) && move(a, q_off, r, true))
     {
       addLeg(a, Leg::TRANSIT, "back off", r, Eigen::Isometry3d::Identity());
       allowGripper(a, false);
@@ -706,8 +725,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   }
   cw.detach(cl, true);
   tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(last), time});
-  // Home, up off the object first (a planar arm backs off in its plane).
-  if (!goHome(last, planar(last) ? back(last, cw.configuration(cl)) : Eigen::Vector3d::UnitZ(), r))
+  // Home, backing off against its approach first (the grasp is from the side).
+  if (!goHome(last, back(last, cw.configuration(cl)), r))
     return finish(taskCode(r.code), world_.arms()[last].id + " retreat: " + r.message);
 
   return finish(TaskCode::SUCCESS, std::to_string(tp.sequence.size()) + " arms, " +

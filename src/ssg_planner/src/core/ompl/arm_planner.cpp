@@ -86,6 +86,10 @@ struct Certificate
   /// -1 when the state is in collision; else lowers each bounds[c] (on entry channel c's
   /// cap [m]) to a lower bound on channel c's clearance.
   std::function<double(const std::vector<double>&, std::vector<double>&)> clearance;
+  /// The state's exact least clearance over all the pairs [m] (a bound for every
+  /// channel), or the cap (second argument) when it is at least that; -1 in collision.
+  /// For where the bounds are too small to clear a step.
+  std::function<double(const std::vector<double>&, double)> exact;
 };
 
 namespace
@@ -94,9 +98,13 @@ namespace
 /// Certified straight moves. A straight move by dq brings the two parts of a clearance
 /// channel c nearer by at most D_c = sum_j radii_cj |dq_j|, so a state whose channel c
 /// has clearance d_c clears the stretch of the move within min_c d_c / D_c of it. Where
-/// that is too small to be worth it, states are checked every `resolution` rad of joint
-/// motion, as OMPL's discrete validator does; the move is walked from both ends, after
-/// plain tests at its middle and quarters (most moves that fail, fail there).
+/// the channels' bounds clear less than `resolution` rad of joint motion, the walk takes
+/// the shorter certified steps, down to a sixteenth of it; below that the state's exact
+/// clearance is asked whether it clears that much (a move that passes nearer than that
+/// is refused as unproven); without an exact
+/// clearance, states are checked every `resolution` rad there, as OMPL's discrete
+/// validator does. The move is walked from both ends, after plain tests at its middle
+/// and quarters (most moves that fail, fail there).
 class StraightMove
 {
 public:
@@ -187,11 +195,23 @@ private:
       bounds_[c] = std::min(cap_, sweep_[c] * left);
     if (cert_.clearance(q, bounds_) < 0.0)
       return -1.0;
-    double t = left;
+    double t = left, widest = 0.0;
     for (std::size_t c = 0; c < sweep_.size(); ++c)
       if (sweep_[c] > 0.0)
+      {
         t = std::min(t, bounds_[c] / sweep_[c]);
-    return std::max(t, floor_);
+        widest = std::max(widest, sweep_[c]);
+      }
+    if (t >= floor_ || left <= 0.0 || !cert_.exact || widest <= 0.0)
+      return std::max(t, floor_);
+    if (t >= floor_ / 16)
+      return t;  // a shorter step, still certified
+    const double want = std::min(floor_, left);
+    const double d = cert_.exact(q, want * widest);
+    if (d < 0.0)
+      return -1.0;
+    const double te = std::min(d / widest, want);
+    return te >= floor_ / 16 || te >= left ? te : -1.0;
   }
   const std::vector<double>& at(double t) const
   {
@@ -407,6 +427,9 @@ Certificate ArmPlanner::certificate() const
     cert.radii.push_back(std::move(c.radii));
   cert.clearance = [this](const std::vector<double>& q, std::vector<double>& bounds) {
     return world_.channelClearances(arm_, q, bounds);
+  };
+  cert.exact = [this](const std::vector<double>& q, double cap) {
+    return world_.inCollision(arm_, q) ? -1.0 : world_.clearance(arm_, q, cap);
   };
   return cert;
 }
@@ -813,6 +836,21 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
   Certificate cert;
   cert.radii = channels();
   cert.clearance = [this](const std::vector<double>& x, std::vector<double>& bounds) { return clearance(x, &bounds); };
+  cert.exact = [this](const std::vector<double>& x, double cap) {
+    if (clearance(x, nullptr) < 0.0)  // (poses every arm at x)
+      return -1.0;
+    double least = cap;
+    std::size_t k = 0;
+    for (int a : arms_)
+    {
+      const std::size_t n = world_.armModel(a).dof();
+      least = std::min(least, world_.clearance(a, std::vector<double>(x.begin() + static_cast<long>(k),
+                                                                       x.begin() + static_cast<long>(k + n)),
+                                               least));
+      k += n;
+    }
+    return least;
+  };
   if (!solveJointSpace(limits, [this](const std::vector<double>& x) { return valid(x); }, cert, start, goal, o, t0,
                        r.path))
     return done(PlanCode::TIMED_OUT, "no composite path within " + std::to_string(o.time_limit) + " s");
