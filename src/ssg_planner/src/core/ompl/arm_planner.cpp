@@ -86,9 +86,9 @@ struct Certificate
   /// -1 when the state is in collision; else lowers each bounds[c] (on entry channel c's
   /// cap [m]) to a lower bound on channel c's clearance.
   std::function<double(const std::vector<double>&, std::vector<double>&)> clearance;
-  /// The state's exact least clearance over all the pairs [m] (a bound for every
-  /// channel), or the cap (second argument) when it is at least that; -1 in collision.
-  /// For where the bounds are too small to clear a step.
+  /// The exact least clearance over all the pairs [m] (a bound for every channel) of a
+  /// state that `clearance` found free, or the cap (second argument) when it is at least
+  /// that. For where the bounds are too small to clear a step.
   std::function<double(const std::vector<double>&, double)> exact;
 };
 
@@ -99,7 +99,7 @@ namespace
 /// channel c nearer by at most D_c = sum_j radii_cj |dq_j|, so a state whose channel c
 /// has clearance d_c clears the stretch of the move within min_c d_c / D_c of it. Where
 /// the channels' bounds clear less than `resolution` rad of joint motion, the walk takes
-/// the shorter certified steps, down to a sixteenth of it; below that the state's exact
+/// the shorter certified steps, down to an eighth of it; below that the state's exact
 /// clearance is asked whether it clears that much (a move that passes nearer than that
 /// is refused as unproven); without an exact
 /// clearance, states are checked every `resolution` rad there, as OMPL's discrete
@@ -204,14 +204,11 @@ private:
       }
     if (t >= floor_ || left <= 0.0 || !cert_.exact || widest <= 0.0)
       return std::max(t, floor_);
-    if (t >= floor_ / 16)
+    if (t >= floor_ / 8)
       return t;  // a shorter step, still certified
     const double want = std::min(floor_, left);
-    const double d = cert_.exact(q, want * widest);
-    if (d < 0.0)
-      return -1.0;
-    const double te = std::min(d / widest, want);
-    return te >= floor_ / 16 || te >= left ? te : -1.0;
+    const double te = std::min(cert_.exact(q, want * widest) / widest, want);
+    return te >= floor_ / 8 || te >= left ? te : -1.0;
   }
   const std::vector<double>& at(double t) const
   {
@@ -428,9 +425,7 @@ Certificate ArmPlanner::certificate() const
   cert.clearance = [this](const std::vector<double>& q, std::vector<double>& bounds) {
     return world_.channelClearances(arm_, q, bounds);
   };
-  cert.exact = [this](const std::vector<double>& q, double cap) {
-    return world_.inCollision(arm_, q) ? -1.0 : world_.clearance(arm_, q, cap);
-  };
+  cert.exact = [this](const std::vector<double>& q, double cap) { return world_.clearance(arm_, q, cap); };
   return cert;
 }
 
@@ -837,8 +832,6 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
   cert.radii = channels();
   cert.clearance = [this](const std::vector<double>& x, std::vector<double>& bounds) { return clearance(x, &bounds); };
   cert.exact = [this](const std::vector<double>& x, double cap) {
-    if (clearance(x, nullptr) < 0.0)  // (poses every arm at x)
-      return -1.0;
     double least = cap;
     std::size_t k = 0;
     for (int a : arms_)
