@@ -37,6 +37,11 @@ struct PlanOptions
   double time_limit = 1.0;           ///< [s]
   std::uint64_t seed = 1;            ///< seeds the sampler, the planner and the simplifier
   bool simplify = true;
+  /// Shortcut attempts on the planner's path (OMPL's shortcutPath), stopping at the first
+  /// that fails. Each new shortcut adds corners where the timing may stop, so more buys
+  /// little: on the MOVO handoff, 2 plans 0.9 ms sooner than OMPL's default (one per
+  /// state; 0 here) and the plan runs 49.1 s instead of 50.5.
+  int shortcuts = 2;
   /// Largest joint step between checked states [rad]. With links padded by p (see
   /// ManipulationPlanner) and a reach L, 2 p / L keeps the true shapes clear in between.
   double resolution = 0.005;

@@ -339,7 +339,7 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     return false;
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
   if (o.simplify)
-    SeededSimplifier(si, seed).shortcutPath(*path);
+    SeededSimplifier(si, seed).shortcutPath(*path, static_cast<unsigned>(std::max(0, o.shortcuts)), 1);
   for (std::size_t k = 0; k < path->getStateCount(); ++k)
   {
     const double* v = path->getState(static_cast<unsigned>(k))->as<ob::RealVectorStateSpace::StateType>()->values;
