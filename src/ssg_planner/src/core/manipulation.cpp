@@ -361,8 +361,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // The arm's configuration with its tool 10 cm further along `dir` (world frame, unit),
   // or 5 cm when that is out of reach or in collision (or the first of `distances` [m]
   // that is not), near `from`, such that the straight joint move between the two moves
-  // the tool straight: at its quarters, within 5 mm of the line and turned by at most
-  // 0.1 rad (an IK solution across a wrist flip would sweep the gripper around).
+  // the tool straight: at its quarters, within 2 cm of the line and turned by at most
+  // 0.2 rad (an IK solution across a wrist flip would sweep the gripper around).
   auto shifted = [&](std::size_t a, const std::vector<double>& from, const Eigen::Vector3d& dir,
                      std::vector<double>& q_to, int restarts = -1,
                      const std::vector<double>& distances = {0.10, 0.05}) {
@@ -428,7 +428,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // free to leave the object it touches).
   auto goHome = [&](std::size_t a, const Eigen::Vector3d& away, PlanResult& r) {
     std::vector<double> q_off;
-    if (offObject(a, cw.configuration(collision_arm_[a]), away, q_off, {0.20, 0.10, 0.05}) && move(a, q_off, r, true))
+    if (offObject(a, cw.configuration(collision_arm_[a]), away, q_off, {0.20, 0.10, 0.05}) &&
+        move(a, q_off, r, true))
     {
       addLeg(a, Leg::TRANSIT, "back off", r, Eigen::Isometry3d::Identity());
       allowGripper(a, false);
@@ -469,12 +470,13 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // comes to it with its gripper clear of the object), else any.
   const Eigen::Isometry3d tool_in_object = toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX());
   std::vector<double> q_pre, pre_for;  // the approach found, and the grasp it approaches
-  bool pick_approach = !planar(first) && solveTool(first, start_pose, tool_in_object, q, [&](const std::vector<double>& g) {
+  const auto approachable = [&](const std::vector<double>& g) {
     const bool ok = (!lifts || liftable(g)) && offObject(first, g, back(first, g), q_pre, {0.10});
     if (ok)
       pre_for = g;
     return ok;
-  });
+  };
+  bool pick_approach = !planar(first) && solveTool(first, start_pose, tool_in_object, q, approachable);
   if (pick_approach && pre_for != q)
     pick_approach = offObject(first, q, back(first, q), q_pre, {0.10});
   if (!pick_approach)
