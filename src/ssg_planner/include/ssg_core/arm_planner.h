@@ -132,6 +132,9 @@ public:
 private:
   /// The certificate of this arm's motion checks.
   Certificate certificate() const;
+  /// timeParameterize with @p certificate (none: stops at every waypoint).
+  Trajectory timed(const std::vector<std::vector<double>>& path, const PlanOptions& options,
+                   const Certificate& certificate) const;
   const CollisionWorld& world_;
   int arm_;
 };
@@ -158,6 +161,8 @@ public:
 
 private:
   bool valid(const std::vector<double>& x) const;
+  /// Each arm's part of @p x, in the order of the arms.
+  std::vector<std::vector<double>> split(const std::vector<double>& x) const;
   /// Every arm at its part of @p x; -1 when one is in collision. With @p bounds (the
   /// channels() caps on entry), each channel's clearance bound, and the least.
   double clearance(const std::vector<double>& x, std::vector<double>* bounds) const;

@@ -336,17 +336,17 @@ struct CollisionWorld::Impl
     /// (segments.size()); channel_of[piece index pair] the channel.
     std::vector<std::pair<int, int>> channel_parts;
     std::vector<int> channel_of;
-    int pieceIndex(int piece) const { return piece + 2; }
-    int channel(int lo, int hi) const
+    /// Where the pair of pieces (lo, hi) sits in channel_of.
+    std::size_t pairIndex(int lo, int hi) const
     {
-      return channel_of[static_cast<std::size_t>(pieceIndex(lo) * (static_cast<int>(segments.size()) + 3) +
-                                                 pieceIndex(hi))];
+      return static_cast<std::size_t>(lo + 2) * (segments.size() + 3) + static_cast<std::size_t>(hi + 2);
     }
+    int channel(int lo, int hi) const { return channel_of[pairIndex(lo, hi)]; }
     int addChannel(int lo, int hi)
     {
       const std::size_t n = segments.size() + 3;
       channel_of.resize(n * n, -1);
-      int& c = channel_of[static_cast<std::size_t>(pieceIndex(lo)) * n + static_cast<std::size_t>(pieceIndex(hi))];
+      int& c = channel_of[pairIndex(lo, hi)];
       if (c < 0)
       {
         c = static_cast<int>(channel_parts.size());

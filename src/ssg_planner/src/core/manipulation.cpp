@@ -604,11 +604,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       const bool receiver_first = cw.inCollision(ca, sol.giver_q);
       const bool approach = !pre.empty();
       const std::vector<double>& receive_q = approach ? pre : sol.receiver_q;
-      allowGripper(b, !approach);
       bool moved = true;
       if (opt.centralized)
       {
         // Both arms to the handoff at once, in the composite space.
+        allowGripper(b, !approach);
         std::vector<Motion> both{{a, sol.giver_q, {}}, {b, receive_q, {}}};
         if ((moved = moveAll(both, r)))
         {

@@ -101,10 +101,10 @@ namespace
 /// the channels' bounds clear less than `resolution` rad of joint motion, the walk takes
 /// the shorter certified steps, down to an eighth of it; below that the state's exact
 /// clearance is asked whether it clears that much (a move that passes nearer than that
-/// is refused as unproven); without an exact
-/// clearance, states are checked every `resolution` rad there, as OMPL's discrete
-/// validator does. The move is walked from both ends, after plain tests at its middle
-/// and quarters (most moves that fail, fail there).
+/// is refused as unproven); without an exact clearance, states are checked every
+/// `resolution` rad there, as OMPL's discrete validator does. The move is walked from
+/// both ends, after plain tests at its middle and quarters (most moves that fail, fail
+/// there).
 class StraightMove
 {
 public:
@@ -410,10 +410,11 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
                 "the goal is in collision" + (c.empty() ? std::string() : ": " + c[0].first + " with " + c[0].second));
   }
 
+  const Certificate cert = certificate();
   if (!solveJointSpace(model.limits(), [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); },
-                       certificate(), start, goal, o, t0, r.path))
+                       cert, start, goal, o, t0, r.path))
     return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
-  r.trajectory = timeParameterize(r.path, o);
+  r.trajectory = timed(r.path, o, cert);
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " waypoints");
 }
 
@@ -543,12 +544,17 @@ PlanResult ArmPlanner::planToPose(const std::vector<double>& start, const Eigen:
 
 Trajectory ArmPlanner::timeParameterize(const std::vector<std::vector<double>>& path, const PlanOptions& o) const
 {
+  if (path.size() < 3)  // no corner to blend through: no certificate needed
+    return timed(path, o, Certificate());
+  return timed(path, o, certificate());
+}
+
+Trajectory ArmPlanner::timed(const std::vector<std::vector<double>>& path, const PlanOptions& o,
+                             const Certificate& cert) const
+{
   const ArmModel& model = world_.armModel(arm_);
-  if (path.size() < 3)  // no corner to blend through
-    return timePath(path, model.jointNames(), model.limits(), o.acceleration, o.sample_period);
-  const Certificate cert = certificate();
-  return timePath(path, model.jointNames(), model.limits(), o.acceleration, o.sample_period, &cert,
-                  o.clearance_cap);
+  return timePath(path, model.jointNames(), model.limits(), o.acceleration, o.sample_period,
+                  cert.clearance ? &cert : nullptr, o.clearance_cap);
 }
 
 namespace
@@ -733,7 +739,7 @@ bool CompositePlanner::valid(const std::vector<double>& x) const
   return clearance(x, nullptr) >= 0.0;
 }
 
-double CompositePlanner::clearance(const std::vector<double>& x, std::vector<double>* bounds) const
+std::vector<std::vector<double>> CompositePlanner::split(const std::vector<double>& x) const
 {
   std::size_t k = 0;
   std::vector<std::vector<double>> qs;
@@ -743,6 +749,12 @@ double CompositePlanner::clearance(const std::vector<double>& x, std::vector<dou
     qs.emplace_back(x.begin() + static_cast<long>(k), x.begin() + static_cast<long>(k + n));
     k += n;
   }
+  return qs;
+}
+
+double CompositePlanner::clearance(const std::vector<double>& x, std::vector<double>* bounds) const
+{
+  const std::vector<std::vector<double>> qs = split(x);
   for (std::size_t i = 0; i < arms_.size(); ++i)
     world_.setConfiguration(arms_[i], qs[i]);
   if (!bounds)
@@ -832,16 +844,10 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
   cert.radii = channels();
   cert.clearance = [this](const std::vector<double>& x, std::vector<double>& bounds) { return clearance(x, &bounds); };
   cert.exact = [this](const std::vector<double>& x, double cap) {
+    const std::vector<std::vector<double>> qs = split(x);
     double least = cap;
-    std::size_t k = 0;
-    for (int a : arms_)
-    {
-      const std::size_t n = world_.armModel(a).dof();
-      least = std::min(least, world_.clearance(a, std::vector<double>(x.begin() + static_cast<long>(k),
-                                                                       x.begin() + static_cast<long>(k + n)),
-                                               least));
-      k += n;
-    }
+    for (std::size_t i = 0; i < arms_.size(); ++i)
+      least = std::min(least, world_.clearance(arms_[i], qs[i], least));
     return least;
   };
   if (!solveJointSpace(limits, [this](const std::vector<double>& x) { return valid(x); }, cert, start, goal, o, t0,
