@@ -209,7 +209,7 @@ TEST(Manipulation, MovoHandoffOverOneHundredSeeds)
   }
   EXPECT_GE(ok, 98);
   // Grippers come onto the object and leave it in straight moves (the pick and the
-  // handoff; the two ways home): measured 200 approaches and 172 back offs of 200.
+  // handoff; the two ways home): measured 200 approaches and 197 back offs of 200.
   EXPECT_GE(approaches, 190);
   EXPECT_GE(back_offs, 140);
 }
