@@ -47,6 +47,7 @@ add_library(ssg_core
   src/core/robot_model.cpp
   src/core/scene.cpp
   src/core/sequence.cpp
+  src/core/voxel_field.cpp
   src/core/world.cpp
 )
 target_link_libraries(ssg_core ${orocos_kdl_LIBRARIES} ${urdfdom_LIBRARIES} ${kdl_parser_LIBRARIES} yaml-cpp

@@ -12,9 +12,12 @@
 // (the discrete baseline is left out there: it takes minutes).
 // Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX] [--fenced-rows MAX]
 //                   [--chain-seeds N] [--robots-dir DIR] [--csv OUT.csv] [--legs] [--discrete]
+//                   [--voxels RES]
 //                   SCENE.yaml...
 // --legs: after each scene task, where the SSG planner's time goes (IK, meet points, each
 // leg) and how long the plan takes to run.
+// --voxels RES: each scene with obstacles again with them as the voxels of an octree
+// (RES m), as perception gives them (SSG and the certified baseline).
 // For tuning: --no-baseline (SSG only), --cap M and --range RAD (PlanOptions::clearance_cap, range).
 #include <algorithm>
 #include <chrono>
@@ -28,6 +31,7 @@
 #include <vector>
 
 #include "row_scenes.h"
+#include "voxelize.h"
 #include "ssg_core/manipulation.h"
 
 namespace
@@ -49,6 +53,7 @@ struct Stats
   /// per leg of the plan, in order ("arm purpose"): planning times of the successful runs
   std::vector<std::pair<std::string, std::vector<double>>> legs;
   int ok = 0, runs = 0;
+  std::string first_failure;
 };
 
 /// Planner settings to try instead of the defaults (0: the default).
@@ -57,10 +62,22 @@ struct Tuning
   double clearance_cap = 0.0, range = 0.0;
 } tuning;
 
+/// The scene's obstacles in @p planner's collision world replaced by voxels of size @p res.
+void voxelizeObstacles(ssg::ManipulationPlanner& planner, double res)
+{
+  const auto& obstacles = planner.world().graph().obstacles();
+  for (const auto& o : obstacles)
+    planner.collisionWorld().removeObstacle(o.id);
+  planner.collisionWorld().setOctree(ssg_bench::voxelize(obstacles, res));
+}
+
+/// With @p voxels > 0, the scene's obstacles as voxels of that size.
 Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool centralized,
-          bool discrete = false)
+          bool discrete = false, double voxels = 0.0)
 {
   ssg::ManipulationPlanner planner(world);
+  if (voxels > 0.0)
+    voxelizeObstacles(planner, voxels);
   Stats st;
   for (int s = 1; s <= seeds; ++s)
   {
@@ -98,6 +115,8 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
           st.legs[k].second.push_back(tp.legs[k].planning_ms);
       }
     st.ok += tp.ok();
+    if (!tp.ok() && st.first_failure.empty())
+      st.first_failure = "seed " + std::to_string(s) + ": " + tp.message;
     ++st.runs;
   }
   return st;
@@ -109,6 +128,9 @@ void row(const std::string& scene, const std::string& task, const char* planner,
   std::printf("| %s | %s | %s | %d | %.0f %% | %.2f | %.2f | %.2f | %.2f |\n", scene.c_str(), task.c_str(), planner,
               st.runs, 100.0 * st.ok / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95),
               percentile(st.mp, 0.5), percentile(st.motion, 0.5));
+  if (!st.first_failure.empty())
+    std::fprintf(stderr, "%s %s %s, first failure: %s\n", scene.c_str(), task.c_str(), planner,
+                 st.first_failure.c_str());
   std::fflush(stdout);
   if (csv)
     std::fprintf(csv, "%s,%s,%s,%d,%d,%.4f,%.4f,%.4f\n", scene.c_str(), task.c_str(), planner, arms, st.runs,
@@ -202,7 +224,7 @@ int benchMain(int argc, char** argv)
 {
   int seeds = 50, chains = 0, fenced_rows = 0, chain_seeds = 10;
   bool legs = false, baseline = true, discrete = false;
-  double time_limit = 5.0;
+  double time_limit = 5.0, voxels = 0.0;
   std::string robots_dir, csv_path;
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i)
@@ -230,6 +252,8 @@ int benchMain(int argc, char** argv)
       tuning.clearance_cap = std::stod(argv[++i]);
     else if (a == "--range" && i + 1 < argc)
       tuning.range = std::stod(argv[++i]);
+    else if (a == "--voxels" && i + 1 < argc)
+      voxels = std::stod(argv[++i]);
     else if (a == "--csv" && i + 1 < argc)
       csv_path = argv[++i];
     else
@@ -262,6 +286,17 @@ int benchMain(int argc, char** argv)
       }
       if (legs)
         breakdown(world.scene().name, task.name, st);
+      if (voxels > 0.0 && !world.graph().obstacles().empty())
+      {
+        char name[128];
+        std::snprintf(name, sizeof name, "%s (voxels %.0f mm)", world.scene().name.c_str(), 1e3 * voxels);
+        const Stats vs = run(world, task, seeds, time_limit, false, false, voxels);
+        row(name, task.name, "ssg", vs, csv, arms);
+        if (baseline)
+          row(name, task.name, "centralized", run(world, task, seeds, time_limit, true, false, voxels), csv, arms);
+        if (legs)
+          breakdown(name, task.name, vs);
+      }
     }
   }
   rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, discrete, robots_dir, csv);

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "ssg_core/collision_world.h"
+#include "ssg_core/voxel_field.h"
 #include "test_helpers.h"
 
 namespace
@@ -184,7 +185,8 @@ struct MovoScene : ::testing::Test
   ssg::CollisionWorld world;
   int r = -1, l = -1;
   std::mt19937_64 rng{11};
-  void SetUp() override
+  void SetUp() override { populate(world, r, l); }
+  static void populate(ssg::CollisionWorld& world, int& r, int& l)
   {
     std::tie(r, l) = ssg_test::addMovoAtHome(world);
     ssg::Obstacle table;
@@ -305,4 +307,125 @@ TEST_F(MovoScene, SweepRadiiBoundHowFarTheArmMoves)
       continue;
     EXPECT_LE(std::abs(world.clearance(l, q2) - world.clearance(l, q1)), bound + 1e-6) << "sample " << n;
   }
+}
+
+namespace
+{
+/// MovoScene with clutter in an octree (2 cm voxels scattered about the left arm and a
+/// solid block that prunes to one larger leaf), and a second world with each occupied
+/// leaf as a box obstacle instead: the reference for the octree's own queries.
+struct MovoVoxels : MovoScene
+{
+  ssg::CollisionWorld boxes;
+  std::shared_ptr<octomap::OcTree> tree = std::make_shared<octomap::OcTree>(0.02);
+  std::vector<std::pair<Eigen::Vector3d, double>> leaves;  // occupied: centre, size
+  void SetUp() override
+  {
+    MovoScene::SetUp();
+    int br, bl;
+    populate(boxes, br, bl);
+    std::uniform_real_distribution<double> x(0.3, 1.0), y(-0.2, 0.8), z(0.6, 1.3);
+    // A block on a node of 16 cm (8 voxels a side): x 0.48..0.64, y 0.16..0.32, z 0.96..1.12
+    // (the scattered voxels keep out of it, so that it stays one leaf).
+    const Eigen::AlignedBox3d block(Eigen::Vector3d(0.48, 0.16, 0.96), Eigen::Vector3d(0.64, 0.32, 1.12));
+    for (int n = 0; n < 250; ++n)
+    {
+      const Eigen::Vector3d p(x(rng), y(rng), z(rng));
+      if (!block.contains(p))
+        tree->updateNode(octomap::point3d(p.x(), p.y(), p.z()), true);
+    }
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j)
+        for (int k = 0; k < 8; ++k)
+          tree->updateNode(octomap::point3d(0.49 + 0.02 * i, 0.17 + 0.02 * j, 0.97 + 0.02 * k), true);
+    tree->updateInnerOccupancy();
+    tree->prune();
+    world.setOctree(tree);
+    for (auto it = tree->begin_leafs(); it != tree->end_leafs(); ++it)
+      if (tree->isNodeOccupied(*it))
+      {
+        const auto key = it.getKey();
+        const unsigned depth = it.getDepth();
+        const Eigen::Vector3d c(tree->keyToCoord(key[0], depth), tree->keyToCoord(key[1], depth),
+                                tree->keyToCoord(key[2], depth));  // (in double precision)
+        leaves.emplace_back(c, tree->getNodeSize(depth));
+        ssg::Obstacle v;
+        v.id = "voxel" + std::to_string(leaves.size());
+        v.shape.type = ssg::Shape::BOX;
+        v.shape.dimensions.assign(3, leaves.back().second);
+        v.pose = at(c.x(), c.y(), c.z());
+        boxes.addObstacle(v);
+      }
+  }
+  /// Distance from @p p to the nearest occupied leaf, by brute force.
+  double leafDistance(const Eigen::Vector3d& p) const
+  {
+    double best = 1e9;
+    for (const auto& [c, size] : leaves)
+      best = std::min(best, ((p - c).cwiseAbs() - Eigen::Vector3d::Constant(0.5 * size)).cwiseMax(0.0).norm());
+    return best;
+  }
+};
+}  // namespace
+
+TEST_F(MovoVoxels, OctreeChecksMatchTheVoxelsAsBoxes)
+{
+  ASSERT_TRUE(std::any_of(leaves.begin(), leaves.end(), [](const auto& v) { return v.second > 0.1; }));
+  int hits = 0, free = 0, bounded = 0;
+  for (int n = 0; n < 3000; ++n)
+  {
+    const auto q = randomQ(l);
+    const bool hit = world.inCollision(l, q);
+    ASSERT_EQ(hit, boxes.inCollision(l, q)) << "sample " << n;
+    const double b = world.clearanceBound(l, q, 0.1);
+    ASSERT_EQ(b < 0.0, hit) << "sample " << n;
+    if (hit)
+    {
+      ++hits;
+      continue;
+    }
+    ++free;
+    const double c = world.clearance(l, q);
+    EXPECT_NEAR(c, boxes.clearance(l, q), 1e-5) << "sample " << n;
+    EXPECT_LE(b, std::min(0.1, c) + 1e-9) << "sample " << n;
+    bounded += b > 0.0;
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(free, 200);
+  EXPECT_GT(bounded, free / 2);  // the voxel field bounds it, not just 0
+  std::uniform_real_distribution<double> x(0.3, 1.0), y(-0.2, 0.8), z(0.6, 1.3);
+  for (int n = 0; n < 200; ++n)
+  {
+    const Eigen::Vector3d p(x(rng), y(rng), z(rng));
+    EXPECT_NEAR(world.pointClearance(p), boxes.pointClearance(p), 1e-6) << "point " << n;
+  }
+}
+
+TEST_F(MovoVoxels, VoxelFieldBoundsTheDistanceToTheVoxels)
+{
+  const ssg::VoxelField field(*tree, 0.15);
+  ASSERT_FALSE(field.empty());
+  std::uniform_real_distribution<double> x(0.1, 1.2), y(-0.4, 1.0), z(0.4, 1.5), d(-0.15, 0.15);
+  int near = 0;
+  for (int n = 0; n < 3000; ++n)
+  {
+    const Eigen::Vector3d p(x(rng), y(rng), z(rng));
+    const double truth = leafDistance(p), b = field.pointBound(p);
+    ASSERT_LE(b, truth + 1e-9) << "point " << n;
+    if (truth < 0.1)
+    {
+      ++near;
+      // Within a cell's half diagonal and the cell's own half diagonal of the truth.
+      EXPECT_GE(b, truth - std::sqrt(3.0) * field.cell() - 1e-9) << "point " << n;
+    }
+    // A segment: its bound is below the distance of any of its points.
+    const Eigen::Vector3d u(d(rng), d(rng), d(rng));
+    const double sb = field.segmentBound(p, u);
+    for (int k = 0; k <= 50; ++k)
+      ASSERT_LE(sb, leafDistance(p + (2.0 * k / 50 - 1.0) * u) + 1e-9) << "segment " << n << " at " << k;
+  }
+  EXPECT_GT(near, 300);
+  const ssg::VoxelField none(octomap::OcTree(0.02));
+  EXPECT_TRUE(none.empty());
+  EXPECT_TRUE(std::isinf(none.pointBound(Eigen::Vector3d::Zero())));
 }

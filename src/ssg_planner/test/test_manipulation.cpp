@@ -7,6 +7,7 @@
 #include <map>
 
 #include "../bench/row_scenes.h"
+#include "../bench/voxelize.h"
 #include "ssg_core/manipulation.h"
 #include "test_helpers.h"
 
@@ -19,11 +20,23 @@ ssg::World load(const std::string& name)
   return ssg::World::load(ssg_test::scenesDir() + "/" + name + ".yaml", o);
 }
 
-/// Replays @p tp in a fresh collision world of the scene and checks it.
-void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eigen::Isometry3d& goal)
+/// The scene's obstacles in @p cw replaced by @p voxels.
+void useVoxels(const ssg::World& world, ssg::CollisionWorld& cw, std::shared_ptr<const octomap::OcTree> voxels)
+{
+  for (const auto& o : world.graph().obstacles())
+    cw.removeObstacle(o.id);
+  cw.setOctree(std::move(voxels));
+}
+
+/// Replays @p tp in a fresh collision world of the scene (with @p voxels, those in place
+/// of its obstacles) and checks it.
+void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eigen::Isometry3d& goal,
+                     std::shared_ptr<const octomap::OcTree> voxels = nullptr)
 {
   ssg::ManipulationPlanner replay(world, 0.0);  // its freshly built world, true shapes
   ssg::CollisionWorld& cw = replay.collisionWorld();
+  if (voxels)
+    useVoxels(world, cw, voxels);
   const std::string owner = "object/" + tp.object;
   // Contact with the object is the gripper's job; the two grippers meet at a handoff.
   // (Granted again after every grasp and release, which change the object's pairs.)
@@ -116,13 +129,15 @@ void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eig
     // Supports: lifting off and putting down touch the table.
     const bool on_support = leg.purpose == "lift" || leg.purpose == "place";
     std::vector<std::string> granted;
-    if (on_support)
-      for (const auto& o : world.graph().obstacles())
-        if (!cw.allowed(owner, "obstacle/" + o.id))
-        {
-          cw.allow(owner, "obstacle/" + o.id);
-          granted.push_back("obstacle/" + o.id);
-        }
+    std::vector<std::string> supports = voxels ? std::vector<std::string>{"octree"} : std::vector<std::string>{};
+    for (const auto& o : world.graph().obstacles())
+      supports.push_back("obstacle/" + o.id);
+    for (const auto& o : supports)
+      if (on_support && !cw.allowed(owner, o))
+      {
+        cw.allow(owner, o);
+        granted.push_back(o);
+      }
     for (std::size_t k = 0; k < tr.q.size(); ++k)
     {
       EXPECT_TRUE(model.withinLimits(tr.q[k], 1e-9)) << "point " << k << " outside the limits";
@@ -212,6 +227,33 @@ TEST(Manipulation, MovoHandoffOverOneHundredSeeds)
   // handoff; the two ways home): measured 200 approaches and 197 back offs of 200.
   EXPECT_GE(approaches, 190);
   EXPECT_GE(back_offs, 140);
+}
+
+TEST(Manipulation, MovoHandoffAmongVoxels)
+{
+  // The tables as a depth map would give them: 2 cm voxels of an octree.
+  const ssg::World world = load("movo_two_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto voxels = ssg_bench::voxelize(world.graph().obstacles(), 0.02);
+  useVoxels(world, planner.collisionWorld(), voxels);
+  const auto& task = world.scene().tasks.at(0);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+  {
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    o.motion.time_limit = 5.0;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << "seed " << seed << ": " << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    expectSoundPlan(world, tp, task.goal, voxels);
+  }
+  // The object stands on the voxels: grown by 5 mm, it touches them (the lift and the
+  // place are allowed to).
+  ssg::Shape grown = world.scene().object(task.object)->shape;
+  for (double& d : grown.dimensions)
+    d += 0.005;
+  const auto touches = planner.collisionWorld().shapeContacts(grown, world.objectPose(task.object), false);
+  EXPECT_NE(std::find(touches.begin(), touches.end(), "octree"), touches.end());
 }
 
 TEST(Manipulation, CentralizedBaselineMovesGiverAndReceiverTogether)

@@ -78,7 +78,10 @@ public:
   /// A free object (something to pick): an obstacle named "object/<id>".
   void addObject(const Obstacle& object);
   bool removeObject(const std::string& id);
-  /// Occupied voxels of @p tree are obstacles; nullptr removes the octree.
+  /// Occupied voxels of @p tree are obstacles; nullptr removes the octree. Its inner
+  /// nodes' occupancy must be their children's greatest (OcTree::updateInnerOccupancy
+  /// after lazy updates), as FCL assumes too. Set it after the robots: it builds a
+  /// distance field (VoxelField) reaching as far as their links need.
   void setOctree(std::shared_ptr<const octomap::OcTree> tree);
 
   /// The arm holds object @p id (removed from the free objects if it was one) at

@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "ssg_core/collision_world.h"
+#include "ssg_core/voxel_field.h"
 
 namespace ssg
 {
@@ -220,7 +221,8 @@ struct CollisionWorld::Impl
 {
   /// One collision shape. Spheres and capsules ("round": a segment and a radius) and
   /// boxes are tested here exactly; cylinders, box pairs and the octree go to FCL, after a
-  /// test of their bounding capsules (a cylinder's own; a box's about its longest axis).
+  /// test of their bounding capsules (a cylinder's own; a box's about its longest axis;
+  /// against the octree, on its voxel field).
   struct Element
   {
     enum Kind
@@ -238,6 +240,8 @@ struct CollisionWorld::Impl
     double half_length = 0.0;  // round, cylinder: half length along z; box: along `axis`
     int axis = 2;              // the bounding capsule's axis in the shape frame
     Eigen::Vector3d box_half = Eigen::Vector3d::Zero();
+    std::shared_ptr<const octomap::OcTree> tree;  // the octree's own (OTHER)
+    std::shared_ptr<const VoxelField> field;      // its distances, for bounds
     double extent = 0.0;       // radius of a ball about the shape's origin that holds it
     Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  // shape in its link frame
     int anchor = -1;  // arm chain segment that carries it; -1: the arm root
@@ -554,34 +558,55 @@ struct CollisionWorld::Impl
     return e.kind == Element::BOX ? e.box_half : Eigen::Vector3d(e.radius, e.radius, e.half_length);
   }
 
-  /// A lower bound on the distance between the boxes that hold two boxes or cylinders:
-  /// their largest gap along the six face normals (separating axes); <= 0 when those do
-  /// not separate them.
-  static double boxGap(const Element& x, const Element& y)
+  /// The largest gap between the boxes of half sizes ha at (ra, ca) and hb at (rb, cb)
+  /// along the six face normals, and with @p edges the nine edge cross products too
+  /// (separating axes): a lower bound on their distance; < 0 when those axes do not
+  /// separate them (with @p edges: when they overlap).
+  static double boxSeparation(const Eigen::Matrix3d& ra, const Eigen::Vector3d& ha, const Eigen::Vector3d& ca,
+                              const Eigen::Matrix3d& rb, const Eigen::Vector3d& hb, const Eigen::Vector3d& cb,
+                              bool edges)
   {
-    const Eigen::Matrix3d &ra = x.tf.linear(), &rb = y.tf.linear();
-    const Eigen::Vector3d ha = boxOf(x), hb = boxOf(y), d = y.c - x.c;
-    const Eigen::Matrix3d ab = ra.transpose() * rb;  // y's axes in x's frame
+    const Eigen::Vector3d d = cb - ca, dx = ra.transpose() * d;  // dx: in a's frame
+    const Eigen::Matrix3d ab = ra.transpose() * rb;               // b's axes in a's frame
     double gap = -std::numeric_limits<double>::infinity();
     for (int i = 0; i < 3; ++i)
     {
-      // x's axis i, then y's axis i.
-      gap = std::max(gap, std::abs(ra.col(i).dot(d)) - ha[i] - ab.row(i).cwiseAbs().dot(hb));
+      // a's axis i, then b's axis i.
+      gap = std::max(gap, std::abs(dx[i]) - ha[i] - ab.row(i).cwiseAbs().dot(hb));
       gap = std::max(gap, std::abs(rb.col(i).dot(d)) - hb[i] - ab.col(i).cwiseAbs().dot(ha));
     }
+    for (int i = 0; i < 3 && edges; ++i)
+      for (int j = 0; j < 3; ++j)
+      {
+        const Eigen::Vector3d l = Eigen::Vector3d::Unit(i).cross(ab.col(j));  // in a's frame
+        const double n = l.norm();
+        if (n < 1e-6)
+          continue;  // parallel edges: a face normal separates as well
+        const double ra_l = l.cwiseAbs().dot(ha), rb_l = (ab.transpose() * l).cwiseAbs().dot(hb);
+        gap = std::max(gap, (std::abs(l.dot(dx)) - ra_l - rb_l) / n);
+      }
     return gap;
+  }
+  /// The same for the boxes that hold two boxes or cylinders, face normals only.
+  static double boxGap(const Element& x, const Element& y)
+  {
+    return boxSeparation(x.tf.linear(), boxOf(x), x.c, y.tf.linear(), boxOf(y), y.c, false);
   }
 
   /// A lower bound on the distance between two elements (negative: they overlap), and
   /// whether it is exact. Round-round, round-box and sphere-cylinder are exact; the
-  /// rest use bounding capsules and the boxes that hold them (0 when nothing is known,
-  /// for the octree).
+  /// rest use bounding capsules and the boxes that hold them; against the octree, the
+  /// bounding capsule on its voxel field (0 when nothing is known).
   static double bound(const Element& x, const Element& y, bool& exact)
   {
     using K = Element::Kind;
     exact = false;
     if (x.kind == K::OTHER || y.kind == K::OTHER)
-      return 0.0;
+    {
+      const Element& tree = x.kind == K::OTHER ? x : y;
+      const Element& other = x.kind == K::OTHER ? y : x;
+      return tree.field && other.kind != K::OTHER ? tree.field->segmentBound(other.c, other.u) - other.radius : 0.0;
+    }
     if (x.kind == K::BOX && y.kind != K::BOX)
       return bound(y, x, exact);
     if (y.kind == K::BOX)
@@ -619,11 +644,168 @@ struct CollisionWorld::Impl
     return fcl::collide(x.fclObject(), y.fclObject(), req, res) > 0;
   }
 
+  /// Element e against the octree's occupied leaves, nearest first: `best` is lowered to
+  /// the least distance below it (negative: they overlap); with `any`, the search stops
+  /// at the first overlap.
+  struct TreeDistance
+  {
+    const octomap::OcTree& t;
+    const Element& e;
+    double best;
+    bool any = false;
+
+    /// A lower bound on e's distance to the cube at `centre` of half size `half`
+    /// (negative when they may overlap), good enough where it reaches `enough`. First
+    /// the gap between the cube and e's bounding box: it settles the cubes away from e,
+    /// and those much larger than e (on the way down from the root); else fine().
+    double lower(const Eigen::Vector3d& centre, double half, double enough) const
+    {
+      const Eigen::Vector3d h = Eigen::Vector3d::Constant(half);
+      const double gap = std::sqrt(boxDistance2(e.lo, e.hi, centre - h, centre + h));
+      const bool large = half > 4.0 * e.extent;
+      if (gap > 0.0 && (gap >= enough || large))
+        return gap;
+      if (large)
+        return -std::numeric_limits<double>::infinity();  // it holds part of e's box: go down
+      return std::max(gap > 0.0 ? gap : -std::numeric_limits<double>::infinity(), fine(centre, half, enough));
+    }
+    /// Its capsule's distance to the cube (exact for a round element), and for a box or
+    /// a cylinder, unless that reaches `enough`, the face normals' gap between its box
+    /// and the cube.
+    double fine(const Eigen::Vector3d& centre, double half, double enough) const
+    {
+      Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
+      box.translation() = centre;
+      const Eigen::Vector3d h = Eigen::Vector3d::Constant(half);
+      const double capsule = segmentBoxDistance(e.c, e.u, box, h) - e.radius;
+      if (e.kind == Element::ROUND || capsule >= enough)
+        return capsule;
+      return std::max(capsule,
+                      boxSeparation(e.tf.linear(), boxOf(e), e.c, Eigen::Matrix3d::Identity(), h, centre, false));
+    }
+    /// The distance to an occupied leaf whose lower() is lb < best (negative: they
+    /// overlap): exact for a round element; a box overlaps it when no separating axis
+    /// parts them; FCL measures a cylinder, or a box clear of the leaf.
+    double leaf(const Eigen::Vector3d& centre, double half, double lb) const
+    {
+      if (e.kind == Element::ROUND)
+        return fine(centre, half, best);
+      lb = std::max(lb, fine(centre, half, best));
+      if (lb >= best)
+        return lb;
+      if (e.kind == Element::BOX)
+      {
+        lb = std::max(lb, boxSeparation(e.tf.linear(), boxOf(e), e.c, Eigen::Matrix3d::Identity(),
+                                        Eigen::Vector3d::Constant(half), centre, true));
+        if (lb < 0.0 || lb >= best)
+          return lb;
+      }
+      const fcl::Boxd cube(2.0 * half, 2.0 * half, 2.0 * half);
+      fcl::Transform3d at = fcl::Transform3d::Identity();
+      at.translation() = centre;
+      fcl::DistanceRequestd req;
+      fcl::DistanceResultd res;
+      fcl::distance(e.geom.get(), e.tf, &cube, at, req, res);
+      return res.min_distance > 0.0 ? res.min_distance : -1e-12;
+    }
+    void visit(const octomap::OcTreeNode* n, const Eigen::Vector3d& centre, double half, double d)
+    {
+      if (!t.nodeHasChildren(n))
+      {
+        best = std::min(best, leaf(centre, half, d));
+        return;
+      }
+      std::pair<double, unsigned> kids[8];
+      Eigen::Vector3d at[8];
+      int k = 0;
+      const double q = 0.5 * half;
+      for (unsigned i = 0; i < 8; ++i)
+      {
+        // An inner node's occupancy is its children's greatest (as FCL assumes too):
+        // an unoccupied one has no occupied leaf below it.
+        if (!t.nodeChildExists(n, i) || !t.isNodeOccupied(t.getNodeChild(n, i)))
+          continue;
+        at[i] = centre + Eigen::Vector3d(i & 1 ? q : -q, i & 2 ? q : -q, i & 4 ? q : -q);
+        const double dc = lower(at[i], q, best);
+        if (dc < best)
+        {
+          // (insertion sort, nearest first)
+          int m = k++;
+          for (; m > 0 && kids[m - 1].first > dc; --m)
+            kids[m] = kids[m - 1];
+          kids[m] = {dc, i};
+        }
+      }
+      for (int j = 0; j < k && kids[j].first < best && !(any && best < 0.0); ++j)
+        visit(t.getNodeChild(n, kids[j].second), at[kids[j].second], q, kids[j].first);
+    }
+  };
+  /// Exact distance from element @p e to the octree's occupied voxels when it is below
+  /// @p best (negative: they touch), else @p best; with @p any, some negative value
+  /// once they touch. FCL's own octree queries are far slower: they bound every node by
+  /// the element's bounding box.
+  static double treeDistance(const Element& tree, const Element& e, double best, bool any = false)
+  {
+    const octomap::OcTree& t = *tree.tree;
+    const octomap::OcTreeNode* root = t.getRoot();
+    if (!root || !t.isNodeOccupied(root))
+      return best;
+    TreeDistance td{t, e, best, any};
+    // Start at the deepest node that holds e's bounding box grown by best (every leaf
+    // nearer than best meets that box): the way down to it needs no bounds.
+    const octomap::OcTreeNode* n = root;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // the root is centred on the origin
+    double half = 0.5 * t.getNodeSize(0);
+    octomap::OcTreeKey lo, hi;
+    const Eigen::Vector3d grow = Eigen::Vector3d::Constant(std::max(best, 0.0));
+    const Eigen::Vector3d a = e.lo - grow, b = e.hi + grow;
+    if (std::isfinite(best) && t.coordToKeyChecked(a.x(), a.y(), a.z(), lo) &&
+        t.coordToKeyChecked(b.x(), b.y(), b.z(), hi))
+    {
+      const unsigned levels = t.getTreeDepth();
+      unsigned differ = 0;  // low key bits in which the box's corners differ
+      for (int i = 0; i < 3; ++i)
+        for (unsigned x = static_cast<unsigned>(lo[i] ^ hi[i]) >> differ; x; x >>= 1)
+          ++differ;
+      for (unsigned depth = 0; depth + differ < levels && t.nodeHasChildren(n); ++depth)
+      {
+        const unsigned bit = levels - 1 - depth;
+        unsigned pos = 0;
+        for (int i = 0; i < 3; ++i)
+          pos |= ((lo[i] >> bit) & 1u) << i;
+        if (!t.nodeChildExists(n, pos))
+          return best;
+        n = t.getNodeChild(n, pos);
+        if (!t.isNodeOccupied(n))
+          return best;
+        half *= 0.5;
+        centre += Eigen::Vector3d(pos & 1 ? half : -half, pos & 2 ? half : -half, pos & 4 ? half : -half);
+      }
+    }
+    const double d = td.lower(centre, half, best);
+    if (d < best)
+      td.visit(n, centre, half, d);
+    return td.best;
+  }
+  /// The octree and the other element of a pair, in either order (false: no octree).
+  static bool treePair(const Element& x, const Element& y, const Element*& tree, const Element*& other)
+  {
+    tree = x.tree ? &x : &y;
+    other = x.tree ? &y : &x;
+    return tree->tree && !other->tree;
+  }
+
   /// Whether two elements whose bound() is @p v (@p exact or not) touch: FCL decides
-  /// when the bound is not exact and does not separate them.
+  /// when the bound is not exact and does not separate them (against the octree, its
+  /// own traversal).
   static bool touching(const Element& x, const Element& y, double v, bool exact)
   {
-    return exact ? v < 0.0 : v <= 0.0 && fclCollide(x, y);
+    if (exact || v > 0.0)
+      return v < 0.0;
+    const Element *tree, *other;
+    if (treePair(x, y, tree, other))
+      return treeDistance(*tree, *other, 0.0, true) < 0.0;
+    return fclCollide(x, y);
   }
 
   /// True when two elements (bounding boxes already known to meet) touch.
@@ -647,6 +829,9 @@ struct CollisionWorld::Impl
       return std::min(best, std::max(0.0, v));
     if (v >= best)
       return best;
+    const Element *tree, *other;
+    if (treePair(x, y, tree, other))
+      return std::max(0.0, treeDistance(*tree, *other, best));
     fcl::DistanceRequestd req;
     fcl::DistanceResultd res;
     fcl::distance(x.fclObject(), y.fclObject(), req, res);
@@ -1106,6 +1291,14 @@ void CollisionWorld::setOctree(std::shared_ptr<const octomap::OcTree> tree)
   auto e = impl_->makeElement(impl_->ownerId("octree"), std::make_shared<fcl::OcTreed>(tree),
                               Eigen::Isometry3d::Identity());
   e->place(Eigen::Isometry3d::Identity());
+  e->tree = tree;
+  // Distances known as far as the widest capsule that bounds an arm's element, and the
+  // clearance that the motion checks ask for beyond it (PlanOptions::clearance_cap).
+  double widest = 0.0;
+  for (const auto& a : impl_->arms)
+    for (const auto& x : a.elements)
+      widest = std::max(widest, x->radius);
+  e->field = std::make_shared<VoxelField>(*tree, widest + 0.15);
   impl_->octree = std::move(e);
   impl_->rebuildStatics();
 }

@@ -355,7 +355,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   };
   auto allowSupports = [&](const std::vector<std::string>& sup, bool on) {
     for (const auto& o : sup)
-      if (o.rfind("obstacle/", 0) == 0 || o.rfind("object/", 0) == 0)
+      if (o.rfind("obstacle/", 0) == 0 || o.rfind("object/", 0) == 0 || o == "octree")
         cw.allow(owner, o, on);
   };
   // The arm's configuration with its tool 10 cm further along `dir` (world frame, unit),
