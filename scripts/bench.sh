@@ -2,7 +2,8 @@
 # Benchmarks: the D-SSG core (full build and single-base update, N = 10 .. 10 000 arms),
 # then the handoff planner on the thesis scenes, on rows of 2 to 8 planar arms and on
 # fenced rows of 2 to 8 FANUC arms, SSG and the centralised baseline (certified and,
-# but on the fenced rows, discrete motion checks) side by side.
+# but on the fenced rows, discrete motion checks) side by side; the scenes again with their
+# obstacles as 2 cm octree voxels.
 # Writes out/bench_graph.md, out/bench_plan.md, out/bench_plan.csv and
 # out/bench_plan.png.  SEEDS (50) and CHAIN_SEEDS (10) set the runs.
 set -euo pipefail
@@ -16,7 +17,7 @@ rosrun ssg_planner bench_graph | tee out/bench_graph.md
 echo
 echo "## Handoff planning ($seeds seeds per scene, $chain_seeds per chain, one planning thread)"
 rosrun ssg_planner bench_plan --seeds "$seeds" --chains 8 --fenced-rows 8 --chain-seeds "$chain_seeds" \
-  --discrete --robots-dir "$SSG_TOP/config/robots" --csv out/bench_plan.csv \
+  --discrete --voxels 0.02 --robots-dir "$SSG_TOP/config/robots" --csv out/bench_plan.csv \
   config/scenes/movo_two_tables.yaml config/scenes/planar_6arm.yaml config/scenes/grocery_four_arms.yaml \
   | tee out/bench_plan.md
 /usr/bin/python3 scripts/plot_bench.py out/bench_plan.csv out/bench_plan.png
