@@ -28,8 +28,10 @@ public:
   /// A lower bound on the distance from the point @p p to the occupied voxels, at most
   /// about reach() (infinity when there are none).
   double pointBound(const Eigen::Vector3d& p) const;
-  /// A lower bound on the distance from the segment @p c ± @p u to the occupied voxels.
-  double segmentBound(const Eigen::Vector3d& c, const Eigen::Vector3d& u) const;
+  /// A lower bound on the distance from the segment @p c ± @p u to the occupied voxels;
+  /// where one lookup at its middle shows that it is at least @p enough, that one.
+  double segmentBound(const Eigen::Vector3d& c, const Eigen::Vector3d& u,
+                      double enough = std::numeric_limits<double>::infinity()) const;
 
   double reach() const { return reach_; }
   double cell() const { return h_; }

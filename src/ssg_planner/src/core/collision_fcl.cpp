@@ -206,23 +206,18 @@ double segmentBoxDistance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, co
 inline double boxDistance2(const Eigen::Vector3d& alo, const Eigen::Vector3d& ahi, const Eigen::Vector3d& blo,
                            const Eigen::Vector3d& bhi)
 {
-  double d2 = 0.0;
-  for (int i = 0; i < 3; ++i)
-  {
-    const double g = std::max(blo[i] - ahi[i], alo[i] - bhi[i]);
-    if (g > 0.0)
-      d2 += g * g;
-  }
-  return d2;
+  // (branch-free: this is the hottest test of all)
+  const Eigen::Array3d g = (blo - ahi).array().max((alo - bhi).array()).max(0.0);
+  return g.matrix().squaredNorm();
 }
 }  // namespace
 
 struct CollisionWorld::Impl
 {
   /// One collision shape. Spheres and capsules ("round": a segment and a radius) and
-  /// boxes are tested here exactly; cylinders, box pairs and the octree go to FCL, after a
-  /// test of their bounding capsules (a cylinder's own; a box's about its longest axis;
-  /// against the octree, on its voxel field).
+  /// boxes are tested here exactly; cylinders and box pairs go to FCL, after a test of
+  /// their bounding capsules (a cylinder's own; a box's about its longest axis). Against
+  /// the octree (OTHER), the bounding capsule on its voxel field, then its own traversal.
   struct Element
   {
     enum Kind
@@ -596,8 +591,10 @@ struct CollisionWorld::Impl
   /// A lower bound on the distance between two elements (negative: they overlap), and
   /// whether it is exact. Round-round, round-box and sphere-cylinder are exact; the
   /// rest use bounding capsules and the boxes that hold them; against the octree, the
-  /// bounding capsule on its voxel field (0 when nothing is known).
-  static double bound(const Element& x, const Element& y, bool& exact)
+  /// bounding capsule on its voxel field (0 when nothing is known), as far as needed to
+  /// reach @p enough.
+  static double bound(const Element& x, const Element& y, bool& exact,
+                      double enough = std::numeric_limits<double>::infinity())
   {
     using K = Element::Kind;
     exact = false;
@@ -605,7 +602,9 @@ struct CollisionWorld::Impl
     {
       const Element& tree = x.kind == K::OTHER ? x : y;
       const Element& other = x.kind == K::OTHER ? y : x;
-      return tree.field && other.kind != K::OTHER ? tree.field->segmentBound(other.c, other.u) - other.radius : 0.0;
+      return tree.field && other.kind != K::OTHER
+                 ? tree.field->segmentBound(other.c, other.u, enough + other.radius) - other.radius
+                 : 0.0;
     }
     if (x.kind == K::BOX && y.kind != K::BOX)
       return bound(y, x, exact);
@@ -751,40 +750,11 @@ struct CollisionWorld::Impl
     if (!root || !t.isNodeOccupied(root))
       return best;
     TreeDistance td{t, e, best, any};
-    // Start at the deepest node that holds e's bounding box grown by best (every leaf
-    // nearer than best meets that box): the way down to it needs no bounds.
-    const octomap::OcTreeNode* n = root;
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // the root is centred on the origin
-    double half = 0.5 * t.getNodeSize(0);
-    octomap::OcTreeKey lo, hi;
-    const Eigen::Vector3d grow = Eigen::Vector3d::Constant(std::max(best, 0.0));
-    const Eigen::Vector3d a = e.lo - grow, b = e.hi + grow;
-    if (std::isfinite(best) && t.coordToKeyChecked(a.x(), a.y(), a.z(), lo) &&
-        t.coordToKeyChecked(b.x(), b.y(), b.z(), hi))
-    {
-      const unsigned levels = t.getTreeDepth();
-      unsigned differ = 0;  // low key bits in which the box's corners differ
-      for (int i = 0; i < 3; ++i)
-        for (unsigned x = static_cast<unsigned>(lo[i] ^ hi[i]) >> differ; x; x >>= 1)
-          ++differ;
-      for (unsigned depth = 0; depth + differ < levels && t.nodeHasChildren(n); ++depth)
-      {
-        const unsigned bit = levels - 1 - depth;
-        unsigned pos = 0;
-        for (int i = 0; i < 3; ++i)
-          pos |= ((lo[i] >> bit) & 1u) << i;
-        if (!t.nodeChildExists(n, pos))
-          return best;
-        n = t.getNodeChild(n, pos);
-        if (!t.isNodeOccupied(n))
-          return best;
-        half *= 0.5;
-        centre += Eigen::Vector3d(pos & 1 ? half : -half, pos & 2 ? half : -half, pos & 4 ? half : -half);
-      }
-    }
+    const Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // the root is centred on the origin
+    const double half = 0.5 * t.getNodeSize(0);
     const double d = td.lower(centre, half, best);
     if (d < best)
-      td.visit(n, centre, half, d);
+      td.visit(root, centre, half, d);
     return td.best;
   }
   /// The octree and the other element of a pair, in either order (false: no octree).
@@ -813,7 +783,7 @@ struct CollisionWorld::Impl
   {
     ++checks;
     bool exact;
-    const double v = bound(x, y, exact);
+    const double v = bound(x, y, exact, 0.0);
     return touching(x, y, v, exact);
   }
 
@@ -824,7 +794,7 @@ struct CollisionWorld::Impl
       return best;
     ++checks;
     bool exact;
-    const double v = bound(x, y, exact);
+    const double v = bound(x, y, exact, best);
     if (exact)
       return std::min(best, std::max(0.0, v));
     if (v >= best)
@@ -883,7 +853,7 @@ struct CollisionWorld::Impl
         return false;
       ++checks;
       bool exact;
-      double v = bound(x, y, exact);
+      double v = bound(x, y, exact, b);
       if (!exact)
         v = std::max(v, std::sqrt(box2));  // the bounding boxes' gap bounds it too
       if (touching(x, y, v, exact))

@@ -159,7 +159,7 @@ double VoxelField::pointBound(const Eigen::Vector3d& p) const
   return d_[k] - (p - centre).norm() - kSlack;
 }
 
-double VoxelField::segmentBound(const Eigen::Vector3d& c, const Eigen::Vector3d& u) const
+double VoxelField::segmentBound(const Eigen::Vector3d& c, const Eigen::Vector3d& u, double enough) const
 {
   if (empty_)
     return std::numeric_limits<double>::infinity();
@@ -167,6 +167,10 @@ double VoxelField::segmentBound(const Eigen::Vector3d& c, const Eigen::Vector3d&
   const double far = std::sqrt(boxGap2(a.cwiseMin(b), a.cwiseMax(b), occ_lo_, occ_hi_));
   if (far >= reach_)
     return far - kSlack;
+  // Every point of the segment lies within |u| of its middle.
+  const double middle = pointBound(c) - u.norm();
+  if (middle >= enough)
+    return middle;
   const double len = 2.0 * u.norm();
   const int n = static_cast<int>(std::ceil(len / h_));
   if (n <= 0)
