@@ -425,6 +425,20 @@ TEST_F(MovoVoxels, VoxelFieldBoundsTheDistanceToTheVoxels)
       ASSERT_LE(sb, leafDistance(p + (2.0 * k / 50 - 1.0) * u) + 1e-9) << "segment " << n << " at " << k;
   }
   EXPECT_GT(near, 300);
+  // At the cells' centres (the cells are the voxels here), the field is the distance to
+  // the nearest occupied voxel, up to its reach.
+  std::uniform_int_distribution<int> kx(5, 60), ky(-20, 50), kz(20, 75);
+  int exact = 0;
+  for (int n = 0; n < 3000; ++n)
+  {
+    const Eigen::Vector3d p = 0.02 * Eigen::Vector3d(kx(rng) + 0.5, ky(rng) + 0.5, kz(rng) + 0.5);
+    const double truth = leafDistance(p);
+    if (truth > 0.14)
+      continue;
+    ++exact;
+    ASSERT_NEAR(field.pointBound(p), truth, 1e-5) << "cell centre " << n;
+  }
+  EXPECT_GT(exact, 500);
   const ssg::VoxelField none(octomap::OcTree(0.02));
   EXPECT_TRUE(none.empty());
   EXPECT_TRUE(std::isinf(none.pointBound(Eigen::Vector3d::Zero())));

@@ -109,8 +109,11 @@ VoxelField::VoxelField(const octomap::OcTree& tree, double reach, double min_cel
           d2[at(x, y, z)] = std::min(d2[at(x, y, z)], axisCost(last - static_cast<int>(x)));
       }
     }
-  // y, then z: the best over the cells within the window along the axis.
-  std::vector<double> line;
+  // y, then z: each cell's value carried to the cells within the window along the
+  // axis. The per-axis cost grows with the offset, so a cell whose neighbour on one side
+  // is no larger carries nothing past that neighbour: only the cells on a slope down
+  // towards a side carry to that side (none in empty space or inside solids).
+  std::vector<double> line, out;
   auto pass = [&](int axis) {
     const std::size_t n = axis == 1 ? ny : nz;
     const std::size_t stride = axis == 1 ? nx : nx * ny;
@@ -122,15 +125,22 @@ VoxelField::VoxelField(const octomap::OcTree& tree, double reach, double min_cel
       const std::size_t base = axis == 1 ? (l % nx) + nx * ny * (l / nx) : l;
       for (std::size_t i = 0; i < n; ++i)
         line[i] = d2[base + i * stride];
-      for (std::size_t i = 0; i < n; ++i)
+      out = line;
+      const int last = static_cast<int>(n) - 1;
+      for (int j = 0; j <= last; ++j)
       {
-        double best = line[i];
-        const int lo = std::max(0, static_cast<int>(i) - window);
-        const int hi = std::min(static_cast<int>(n) - 1, static_cast<int>(i) + window);
-        for (int j = lo; j <= hi; ++j)
-          best = std::min(best, line[j] + axisCost(j - static_cast<int>(i)));
-        d2[base + i * stride] = best;
+        const double v = line[j];
+        if (v >= cap2)
+          continue;
+        if (j == 0 || line[j - 1] > v)
+          for (int i = std::max(0, j - window); i < j; ++i)
+            out[i] = std::min(out[i], v + axisCost(j - i));
+        if (j == last || line[j + 1] > v)
+          for (int i = j + 1; i <= std::min(last, j + window); ++i)
+            out[i] = std::min(out[i], v + axisCost(i - j));
       }
+      for (std::size_t i = 0; i < n; ++i)
+        d2[base + i * stride] = out[i];
     }
   };
   pass(1);
