@@ -43,6 +43,15 @@ struct Obstacle
   double distance(const Eigen::Vector3d& p) const;
 };
 
+/// Squared distance between the axis-aligned boxes [alo, ahi] and [blo, bhi] (0 when
+/// they meet). Branch-free: the collision world's hottest test.
+inline double boxDistance2(const Eigen::Vector3d& alo, const Eigen::Vector3d& ahi, const Eigen::Vector3d& blo,
+                           const Eigen::Vector3d& bhi)
+{
+  const Eigen::Array3d g = (blo - ahi).array().max((alo - bhi).array()).max(0.0);
+  return g.matrix().squaredNorm();
+}
+
 /// Pose from a translation [m] and roll, pitch, yaw [rad] (fixed axes X, Y, Z, as URDF).
 Eigen::Isometry3d poseFromXyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy);
 /// Roll, pitch, yaw [rad] of a rotation (URDF convention).

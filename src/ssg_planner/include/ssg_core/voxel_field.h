@@ -3,7 +3,8 @@
 /// Distances from the occupied voxels of an OctoMap octree, kept on a grid, for cheap
 /// lower bounds on the clearance of capsules (links, and the capsules that hold boxes
 /// and cylinders). The collision world uses them so that its motion certificates are
-/// not left without a bound near an octree; contacts and exact distances stay FCL's.
+/// not left without a bound near an octree; contacts and exact distances come from its
+/// own walk down the octree.
 /// Lengths in metres, in the octree's frame.
 
 #include <Eigen/Core>
@@ -36,8 +37,6 @@ public:
   double reach() const { return reach_; }
   double cell() const { return h_; }
   bool empty() const { return empty_; }
-  /// Cells on the grid (x, y, z), for tests and benchmarks.
-  Eigen::Vector3i size() const { return n_; }
 
 private:
   double reach_, h_ = 0.0;

@@ -202,14 +202,6 @@ double segmentBoxDistance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, co
   return std::sqrt(std::max(0.0, best));
 }
 
-/// Squared distance between two axis-aligned boxes (0 when they overlap or touch).
-inline double boxDistance2(const Eigen::Vector3d& alo, const Eigen::Vector3d& ahi, const Eigen::Vector3d& blo,
-                           const Eigen::Vector3d& bhi)
-{
-  // (branch-free: this is the hottest test of all)
-  const Eigen::Array3d g = (blo - ahi).array().max((alo - bhi).array()).max(0.0);
-  return g.matrix().squaredNorm();
-}
 }  // namespace
 
 struct CollisionWorld::Impl

@@ -5,24 +5,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ssg_core/geometry.h"
+
 namespace ssg
 {
 namespace
 {
-/// Squared distance between two axis-aligned boxes (0 when they meet).
-double boxGap2(const Eigen::Vector3d& alo, const Eigen::Vector3d& ahi, const Eigen::Vector3d& blo,
-               const Eigen::Vector3d& bhi)
-{
-  double d2 = 0.0;
-  for (int i = 0; i < 3; ++i)
-  {
-    const double g = std::max(blo[i] - ahi[i], alo[i] - bhi[i]);
-    if (g > 0.0)
-      d2 += g * g;
-  }
-  return d2;
-}
-
 /// Per axis, the squared distance [cells] from a cell's centre to the cell k cells away
 /// (as a cube): the squared distance to a cell is the sum of these over the three axes.
 inline double axisCost(int k)
@@ -160,7 +148,7 @@ double VoxelField::pointBound(const Eigen::Vector3d& p) const
   {
     const double f = std::floor(g[a]);
     if (!(f >= 0.0 && f < n_[a]))  // off the grid: at least the margin away
-      return std::sqrt(boxGap2(p, p, occ_lo_, occ_hi_)) - kSlack;
+      return std::sqrt(boxDistance2(p, p, occ_lo_, occ_hi_)) - kSlack;
     i[a] = static_cast<int>(f);
   }
   const Eigen::Vector3d centre = origin_ + (i.cast<double>() + Eigen::Vector3d::Constant(0.5)) * h_;
@@ -174,7 +162,7 @@ double VoxelField::segmentBound(const Eigen::Vector3d& c, const Eigen::Vector3d&
   if (empty_)
     return std::numeric_limits<double>::infinity();
   const Eigen::Vector3d a = c - u, b = c + u;
-  const double far = std::sqrt(boxGap2(a.cwiseMin(b), a.cwiseMax(b), occ_lo_, occ_hi_));
+  const double far = std::sqrt(boxDistance2(a.cwiseMin(b), a.cwiseMax(b), occ_lo_, occ_hi_));
   if (far >= reach_)
     return far - kSlack;
   // Every point of the segment lies within |u| of its middle.
