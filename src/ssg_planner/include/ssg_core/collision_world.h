@@ -149,8 +149,9 @@ public:
   /// The owner names of what a solid @p shape at @p pose (world) would touch: obstacles,
   /// free objects, the octree, the robots' bodies, and (with @p arms) the arms where they are.
   std::vector<std::string> shapeContacts(const Shape& shape, const Eigen::Isometry3d& pose, bool arms = true) const;
-  /// Least distance from the point @p p to any obstacle, object, octree or robot link [m].
-  double pointClearance(const Eigen::Vector3d& p) const;
+  /// Least distance from the point @p p to any obstacle, object, octree or robot link [m];
+  /// @p cap when it is at least that.
+  double pointClearance(const Eigen::Vector3d& p, double cap = std::numeric_limits<double>::infinity()) const;
 
   /// Collision pairs tested so far (for benchmarks).
   std::size_t checks() const;

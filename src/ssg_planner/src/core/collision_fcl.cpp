@@ -1540,7 +1540,7 @@ std::vector<std::string> CollisionWorld::shapeContacts(const Shape& shape, const
   return out;
 }
 
-double CollisionWorld::pointClearance(const Eigen::Vector3d& p) const
+double CollisionWorld::pointClearance(const Eigen::Vector3d& p, double cap) const
 {
   Impl& w = *impl_;
   w.poseOthers(-1);
@@ -1548,7 +1548,7 @@ double CollisionWorld::pointClearance(const Eigen::Vector3d& p) const
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.translation() = p;
   probe->place(t);
-  double best = std::numeric_limits<double>::infinity();
+  double best = cap;
   w.forEachOther(-1, probe->lo, probe->hi, best, [&](const Impl::Element& y) {
     best = w.distance(*probe, y, best);
     return best <= 0.0;

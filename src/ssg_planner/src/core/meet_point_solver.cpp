@@ -156,7 +156,7 @@ std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, co
   constexpr double CAP = 0.15;  // beyond this, clearance is not worth a longer reach
   std::vector<std::pair<double, double>> score;
   for (const auto& p : points)
-    score.emplace_back(std::round(std::min(world.pointClearance(p), CAP) * 100.0) / 100.0, (p - c).norm());
+    score.emplace_back(std::round(world.pointClearance(p, CAP) * 100.0) / 100.0, (p - c).norm());
   std::vector<std::size_t> order(points.size());
   for (std::size_t i = 0; i < order.size(); ++i)
     order[i] = i;
