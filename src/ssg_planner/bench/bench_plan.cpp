@@ -62,22 +62,14 @@ struct Tuning
   double clearance_cap = 0.0, range = 0.0;
 } tuning;
 
-/// The scene's obstacles in @p planner's collision world replaced by voxels of size @p res.
-void voxelizeObstacles(ssg::ManipulationPlanner& planner, double res)
-{
-  const auto& obstacles = planner.world().graph().obstacles();
-  for (const auto& o : obstacles)
-    planner.collisionWorld().removeObstacle(o.id);
-  planner.collisionWorld().setOctree(ssg_bench::voxelize(obstacles, res));
-}
-
 /// With @p voxels > 0, the scene's obstacles as voxels of that size.
 Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool centralized,
           bool discrete = false, double voxels = 0.0)
 {
   ssg::ManipulationPlanner planner(world);
   if (voxels > 0.0)
-    voxelizeObstacles(planner, voxels);
+    ssg_bench::useVoxels(planner.collisionWorld(), world.graph().obstacles(),
+                         ssg_bench::voxelize(world.graph().obstacles(), voxels));
   Stats st;
   for (int s = 1; s <= seeds; ++s)
   {

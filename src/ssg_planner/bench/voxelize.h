@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "ssg_core/collision_world.h"
 #include "ssg_core/geometry.h"
 
 namespace ssg_bench
@@ -33,5 +34,14 @@ inline std::shared_ptr<octomap::OcTree> voxelize(const std::vector<ssg::Obstacle
   tree->updateInnerOccupancy();
   tree->prune();
   return tree;
+}
+
+/// @p voxels in @p world in place of @p obstacles.
+inline void useVoxels(ssg::CollisionWorld& world, const std::vector<ssg::Obstacle>& obstacles,
+                      std::shared_ptr<const octomap::OcTree> voxels)
+{
+  for (const auto& o : obstacles)
+    world.removeObstacle(o.id);
+  world.setOctree(std::move(voxels));
 }
 }  // namespace ssg_bench

@@ -20,14 +20,6 @@ ssg::World load(const std::string& name)
   return ssg::World::load(ssg_test::scenesDir() + "/" + name + ".yaml", o);
 }
 
-/// The scene's obstacles in @p cw replaced by @p voxels.
-void useVoxels(const ssg::World& world, ssg::CollisionWorld& cw, std::shared_ptr<const octomap::OcTree> voxels)
-{
-  for (const auto& o : world.graph().obstacles())
-    cw.removeObstacle(o.id);
-  cw.setOctree(std::move(voxels));
-}
-
 /// Replays @p tp in a fresh collision world of the scene (with @p voxels, those in place
 /// of its obstacles) and checks it.
 void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eigen::Isometry3d& goal,
@@ -36,7 +28,7 @@ void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eig
   ssg::ManipulationPlanner replay(world, 0.0);  // its freshly built world, true shapes
   ssg::CollisionWorld& cw = replay.collisionWorld();
   if (voxels)
-    useVoxels(world, cw, voxels);
+    ssg_bench::useVoxels(cw, world.graph().obstacles(), voxels);
   const std::string owner = "object/" + tp.object;
   // Contact with the object is the gripper's job; the two grippers meet at a handoff.
   // (Granted again after every grasp and release, which change the object's pairs.)
@@ -129,15 +121,20 @@ void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eig
     // Supports: lifting off and putting down touch the table.
     const bool on_support = leg.purpose == "lift" || leg.purpose == "place";
     std::vector<std::string> granted;
-    std::vector<std::string> supports = voxels ? std::vector<std::string>{"octree"} : std::vector<std::string>{};
-    for (const auto& o : world.graph().obstacles())
-      supports.push_back("obstacle/" + o.id);
-    for (const auto& o : supports)
-      if (on_support && !cw.allowed(owner, o))
-      {
-        cw.allow(owner, o);
-        granted.push_back(o);
-      }
+    if (on_support)
+    {
+      std::vector<std::string> supports;
+      if (voxels)
+        supports.push_back("octree");
+      for (const auto& o : world.graph().obstacles())
+        supports.push_back("obstacle/" + o.id);
+      for (const auto& o : supports)
+        if (!cw.allowed(owner, o))
+        {
+          cw.allow(owner, o);
+          granted.push_back(o);
+        }
+    }
     for (std::size_t k = 0; k < tr.q.size(); ++k)
     {
       EXPECT_TRUE(model.withinLimits(tr.q[k], 1e-9)) << "point " << k << " outside the limits";
@@ -235,7 +232,7 @@ TEST(Manipulation, MovoHandoffAmongVoxels)
   const ssg::World world = load("movo_two_tables");
   ssg::ManipulationPlanner planner(world);
   const auto voxels = ssg_bench::voxelize(world.graph().obstacles(), 0.02);
-  useVoxels(world, planner.collisionWorld(), voxels);
+  ssg_bench::useVoxels(planner.collisionWorld(), world.graph().obstacles(), voxels);
   const auto& task = world.scene().tasks.at(0);
   for (std::uint64_t seed = 1; seed <= 10; ++seed)
   {
