@@ -372,7 +372,6 @@ struct CollisionWorld::Impl
   std::vector<Arm> arms;
   std::map<std::string, ElementPtr> obstacles, objects;
   std::map<std::string, Shape> object_shapes;
-  std::shared_ptr<const octomap::OcTree> octree_src;
   ElementPtr octree;
   std::vector<const Element*> statics;  // obstacles, objects, octree: rebuilt when they change
   std::map<std::string, int> owner_ids;
@@ -1243,7 +1242,6 @@ bool CollisionWorld::removeObject(const std::string& id)
 
 void CollisionWorld::setOctree(std::shared_ptr<const octomap::OcTree> tree)
 {
-  impl_->octree_src = tree;
   if (!tree)
   {
     impl_->octree.reset();

@@ -172,7 +172,7 @@ double VoxelField::segmentBound(const Eigen::Vector3d& c, const Eigen::Vector3d&
   const double len = 2.0 * u.norm();
   const int n = static_cast<int>(std::ceil(len / h_));
   if (n <= 0)
-    return pointBound(c);
+    return middle;  // a point
   // The distance is 1-Lipschitz along the segment: between two samples s apart that
   // bound it by v0 and v1, it is at least (v0 + v1 - s) / 2.
   const double s = len / n;
