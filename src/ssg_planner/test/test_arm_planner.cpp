@@ -197,6 +197,45 @@ TEST_F(Planar3, InverseKinematicsReachesPositions)
   EXPECT_FALSE(planner.ik(at(0.9, 0.0, 0), {1.0, 0, 0}, ik, q));  // beyond 0.75 m
 }
 
+TEST_F(Planar3, InverseKinematicsWeighsWhereTheArmGoesNext)
+{
+  ssg::ArmPlanner planner(world, arm);
+  ssg::IkOptions ik;
+  ik.orientation = false;
+  const Eigen::Isometry3d goal = at(0.2, 0.5, 0);
+  const std::vector<double> reference{1.0, 0.0, 0.0};
+  // Two solutions on either side: the one near the reference, and one far from it.
+  std::vector<double> near, far;
+  ASSERT_TRUE(planner.ik(goal, reference, ik, near));
+  ASSERT_TRUE(planner.ik(goal, {3.0, -2.5, 1.0}, ik, far));
+  double apart = 0.0;
+  for (std::size_t j = 0; j < near.size(); ++j)
+    apart = std::max(apart, std::abs(near[j] - far[j]));
+  ASSERT_GT(apart, 1.0) << "the two solutions should be far apart";
+  // The straight moves' time from the reference to q and on to `then`.
+  const auto& limits = world.armModel(arm).limits();
+  const auto way = [&](const std::vector<double>& q, const std::vector<double>& then) {
+    double to = 0.0, on = 0.0;
+    for (std::size_t j = 0; j < q.size(); ++j)
+    {
+      to = std::max(to, std::abs(q[j] - reference[j]) / limits[j].velocity);
+      on = std::max(on, std::abs(then[j] - q[j]) / limits[j].velocity);
+    }
+    return to + on;
+  };
+  // Going on to the far one, the solution is no longer the one near the reference but
+  // one whose whole way is as short as going to the far one straight.
+  ik.then = far;
+  std::vector<double> q;
+  ASSERT_TRUE(planner.ik(goal, reference, ik, q));
+  EXPECT_LT((world.toolPose(arm, q).translation() - goal.translation()).norm(), 1e-3);
+  EXPECT_LE(way(q, far), way(far, far) + 1e-9);
+  EXPECT_LT(way(q, far), way(near, far) - 0.1);
+  // A `then` of the wrong size is bad input.
+  ik.then = {0.0};
+  EXPECT_FALSE(planner.ik(goal, reference, ik, q));
+}
+
 TEST(ArmPlanner, MovoArmReachesOverTheTable)
 {
   ssg::CollisionWorld world;

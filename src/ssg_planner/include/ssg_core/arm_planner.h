@@ -89,9 +89,14 @@ struct IkOptions
   double position_tolerance = 1e-3;    ///< [m]
   double angle_tolerance = 1e-2;       ///< [rad]
   int restarts = 30;                   ///< random seeds within the limits (per goal)
-  /// Solutions to find before taking the one nearest the reference (the first attempt
-  /// starts from the reference, so its solution is usually the nearest).
+  /// Solutions to find before taking the nearest (the first attempts start from the
+  /// reference, so their solutions are usually the nearest).
   int solutions = 1;
+  /// Where the arm goes next (a value per joint), or empty. Nearest then means the
+  /// shortest straight moves from the reference to the solution and on to here, and
+  /// the first attempts start from here too: an arm that is to go home after a handoff
+  /// should not reach over its back to hand over, far from home.
+  std::vector<double> then;
   bool collision_free = true;          ///< reject solutions in collision
   std::uint64_t seed = 1;
 };
@@ -109,11 +114,14 @@ public:
   PlanResult planToPose(const std::vector<double>& start, const Eigen::Isometry3d& goal, const PlanOptions& options,
                         const IkOptions& ik) const;
   /// A configuration whose tool pose is @p goal (world frame), within the limits, the
-  /// one nearest @p reference among the solutions found. @return false when none.
+  /// one nearest @p reference among the solutions found: the one whose straight move
+  /// from there (and on to options.then) takes least time at the joints' velocity
+  /// limits. @return false when none.
   bool ik(const Eigen::Isometry3d& goal, const std::vector<double>& reference, const IkOptions& options,
           std::vector<double>& q) const;
-  /// The same for several alternative tool poses: attempts take the goals in turn (each
-  /// from the reference first, then from random seeds). Solutions that @p accept (when
+  /// The same for several alternative tool poses: first an attempt towards each goal
+  /// from the reference (and from options.then), their solutions offered nearest first;
+  /// then attempts from random seeds, the goals in turn. Solutions that @p accept (when
   /// given) turns down are passed over.
   bool ik(const std::vector<Eigen::Isometry3d>& goals, const std::vector<double>& reference,
           const IkOptions& options, std::vector<double>& q,

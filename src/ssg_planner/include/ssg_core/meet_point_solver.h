@@ -29,6 +29,11 @@ struct HandoffOptions
   /// for one it accepts.
   int prefer_tries = 6;
   int ik_restarts = 10;           ///< random IK seeds per arm and candidate (the joint solve does the rest)
+  /// Where the giver goes after the handoff (its home, a value per joint), or empty:
+  /// its IK takes it as IkOptions::then. (An arm that picked behind itself would
+  /// otherwise often reach over its back to hand over, and its way home would be long
+  /// to find and to run.)
+  std::vector<double> giver_home;
   double position_tolerance = 1e-3;  ///< [m]
   double angle_tolerance = 0.02;     ///< [rad]
   std::uint64_t seed = 1;

@@ -528,6 +528,10 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     ho.giver_approach = approach_[a];
     ho.giver_lateral = lateralOf(a);
     ho.seed = opt.motion.seed;
+    // The giver goes home after the handoff: its IK also starts from there (not for
+    // planar arms: on the planar scenes it found the same handoffs, 0.1 ms later each).
+    if (!planar(a))
+      ho.giver_home = home_[a];
     if (ho.orientation)
     {
       // The receiver takes the other end, from the other side.
@@ -701,7 +705,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     const std::vector<std::string> sup = supports(goal);
     const ArmPlanner p(cw, cl);
     std::vector<double> q_up;
-    const IkOptions ik = ikOptions(last);
+    IkOptions ik = ikOptions(last);
+    ik.then = home_[last];  // where it goes after the place
     allowSupports(sup, true);
     const auto tm = Clock::now();
     const bool found = p.ik(bothWays(goal, holding.inverse()), here, ik, q, [&](const std::vector<double>& q_place) {

@@ -211,8 +211,10 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
     ik.angle_tolerance = o.angle_tolerance;
     ik.restarts = o.ik_restarts;
     ik.seed = o.seed + static_cast<std::uint64_t>(h.tried);
+    IkOptions giver_ik = ik;
+    giver_ik.then = o.giver_home;
     std::vector<double> qa, qb;
-    if (!pa.ik(ta, qa0, ik, qa))
+    if (!pa.ik(ta, qa0, giver_ik, qa))
     {
       ++h.no_giver_ik;
       continue;

@@ -453,7 +453,7 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
 {
   const ArmModel& model = world_.armModel(arm_);
   const std::size_t n = model.dof();
-  if (goals.empty() || reference.size() != n)
+  if (goals.empty() || reference.size() != n || !(o.then.empty() || o.then.size() == n))
     return false;
   std::vector<Eigen::Isometry3d> in_roots;
   for (const auto& goal : goals)
@@ -463,22 +463,10 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
     in_roots.push_back(world_.armBase(arm_).inverse() * goal);
   }
   const double w_rot = o.orientation ? 0.3 : 0.0;  // [m/rad]
-  std::mt19937_64 rng(o.seed);
-  int found = 0;
-  double best = std::numeric_limits<double>::infinity();
-  const int n_goals = static_cast<int>(in_roots.size());
-  for (int attempt = 0; attempt < (o.restarts + 1) * n_goals; ++attempt)
-  {
-    // The goals in turn; each first from the reference, then from random seeds.
-    const bool from_reference = attempt < n_goals;
-    const Eigen::Isometry3d& in_root = in_roots[static_cast<std::size_t>(attempt % n_goals)];
-    const std::vector<double> start = from_reference ? reference : model.randomConfiguration(rng);
-    Eigen::Isometry3d target = in_root;
-    if (o.orientation && o.free_roll && !from_reference)
-      target.linear() =
-          target.linear() *
-          Eigen::AngleAxisd(std::uniform_real_distribution<double>(-M_PI, M_PI)(rng), o.roll_axis).toRotationMatrix();
-    std::vector<double> q;
+  // A solution from `start` towards `target` (in_root, turned about the free roll axis
+  // or not): within the limits, at the goal, collision-free (as asked).
+  const auto solve = [&](const std::vector<double>& start, const Eigen::Isometry3d& target,
+                         const Eigen::Isometry3d& in_root, std::vector<double>& q) {
     model.localIk(start, target, w_rot, q);  // not final: the reached pose is checked below
     for (std::size_t j = 0; j < n; ++j)
     {
@@ -496,10 +484,10 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
         v = std::remainder(v, 2 * M_PI);
     }
     if (!model.withinLimits(q, 1e-9))
-      continue;
+      return false;
     const Eigen::Isometry3d reached = model.forward(q);
     if ((reached.translation() - target.translation()).norm() > o.position_tolerance)
-      continue;
+      return false;
     if (o.orientation)
     {
       double err;
@@ -508,22 +496,65 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
       else
         err = Eigen::AngleAxisd(reached.linear().transpose() * target.linear()).angle();
       if (err > o.angle_tolerance)
-        continue;
+        return false;
     }
-    if (o.collision_free && world_.inCollision(arm_, q))
-      continue;
-    if (accept && !accept(q))
-      continue;
-    double d = 0.0;
+    return !(o.collision_free && world_.inCollision(arm_, q));
+  };
+  // The time of the straight moves from the reference to q and on to `then`, at the
+  // joints' velocity limits.
+  const auto cost = [&](const std::vector<double>& q) {
+    double to = 0.0, on = 0.0;
     for (std::size_t j = 0; j < n; ++j)
-      d += (q[j] - reference[j]) * (q[j] - reference[j]);
-    if (d < best)
     {
-      best = d;
+      const double v = model.limits()[j].velocity > 0.0 ? model.limits()[j].velocity : 1.0;
+      to = std::max(to, std::abs(q[j] - reference[j]) / v);
+      if (!o.then.empty())
+        on = std::max(on, std::abs(o.then[j] - q[j]) / v);
+    }
+    return to + on;
+  };
+  int found = 0;
+  double best = std::numeric_limits<double>::infinity();
+  const auto take = [&](const std::vector<double>& q) {
+    if (accept && !accept(q))
+      return false;
+    const double c = cost(q);
+    if (c < best)
+    {
+      best = c;
       out = q;
     }
-    if (++found >= o.solutions)
-      break;
+    return ++found >= o.solutions;
+  };
+  // First from the reference (and from `then`) towards each goal, the solutions offered
+  // to `accept` the cheapest first.
+  std::vector<std::pair<double, std::vector<double>>> near;
+  for (const auto* start : {&reference, &o.then})
+    for (std::size_t g = 0; g < in_roots.size() && !start->empty(); ++g)
+    {
+      std::vector<double> q;
+      if (solve(*start, in_roots[g], in_roots[g], q))
+        near.emplace_back(cost(q), std::move(q));
+    }
+  std::stable_sort(near.begin(), near.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  for (const auto& c : near)
+    if (take(c.second))
+      return true;
+  // Then from random seeds within the limits, the goals in turn.
+  std::mt19937_64 rng(o.seed);
+  const int n_goals = static_cast<int>(in_roots.size());
+  for (int attempt = 0; attempt < o.restarts * n_goals; ++attempt)
+  {
+    const Eigen::Isometry3d& in_root = in_roots[static_cast<std::size_t>(attempt % n_goals)];
+    const std::vector<double> start = model.randomConfiguration(rng);
+    Eigen::Isometry3d target = in_root;
+    if (o.orientation && o.free_roll)
+      target.linear() =
+          target.linear() *
+          Eigen::AngleAxisd(std::uniform_real_distribution<double>(-M_PI, M_PI)(rng), o.roll_axis).toRotationMatrix();
+    std::vector<double> q;
+    if (solve(start, target, in_root, q) && take(q))
+      return true;
   }
   return found > 0;
 }
