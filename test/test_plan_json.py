@@ -132,11 +132,27 @@ def test_centralized_baseline_from_the_cli(tmp_path):
 
 
 def test_bad_arguments_and_tasks():
-    r = subprocess.run([str(PLAN), "--scene"], capture_output=True, text=True)
-    assert r.returncode == 2 and "usage:" in r.stderr
-    r = subprocess.run([str(PLAN), "--scene", str(TOP / "config" / "scenes" / "planar_3arm.yaml"), "--baseline", "x"],
-                       capture_output=True, text=True)
-    assert r.returncode == 2
-    r = subprocess.run([str(PLAN), "--scene", str(TOP / "config" / "scenes" / "planar_3arm.yaml"), "--task", "7"],
-                       capture_output=True, text=True)
-    assert r.returncode == 1 and "--task 7 does not exist" in r.stderr
+    scene = str(TOP / "config" / "scenes" / "planar_3arm.yaml")
+    # Each bad argument: exit 2, what is wrong, then the usage.
+    for args, why in [(["--scene"], "--scene needs a value"),
+                      ([], "--scene is missing"),
+                      (["--scene", scene, "--baseline", "x"], "--baseline: 'x' is not centralized"),
+                      (["--scene", scene, "--planner", "prm"], "--planner: 'prm' is neither rrtconnect nor rrtstar"),
+                      (["--scene", scene, "--seed", "-3"], "--seed: '-3' is not a whole number >= 0"),
+                      (["--scene", scene, "--seed", "1x"], "--seed: '1x' is not a whole number >= 0"),
+                      (["--scene", scene, "--time-limit", "nan"], "--time-limit: 'nan' is not a time > 0 [s]"),
+                      (["--scene", scene, "--time-limit", "0"], "--time-limit: '0' is not a time > 0 [s]"),
+                      (["--scene", scene, "--time-limit", "abc"], "--time-limit: 'abc' is not a number"),
+                      (["--scene", scene, "--tsak", "0"], "unknown option --tsak"),
+                      (["--scene", scene, "extra"], "unexpected argument 'extra'")]:
+        r = subprocess.run([str(PLAN), *args], capture_output=True, text=True)
+        assert r.returncode == 2, (args, r.stderr)
+        assert f"ssg_plan: {why}\n" in r.stderr and "usage:" in r.stderr, (args, r.stderr)
+    # A task that the scene does not have: exit 1, and the tasks it has.
+    r = subprocess.run([str(PLAN), "--scene", scene, "--task", "7"], capture_output=True, text=True)
+    assert r.returncode == 1 and "--task 7 does not exist; the scene's tasks: 0 " in r.stderr, r.stderr
+    # A task by its name.
+    r = subprocess.run([str(PLAN), "--scene", str(TOP / "config" / "scenes" / "grocery_four_arms.yaml"), "--task",
+                        "pack_tea"], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert r.stdout.startswith("task pack_tea (tea_box): SUCCESS") and "task pack_soup" not in r.stdout

@@ -1,5 +1,6 @@
 // ssg_plan: plans a scene's tasks with no ROS master (the graph, the arm sequence, the
 // meet points and every arm's motion) and prints a summary; --json writes the plan.
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -9,9 +10,12 @@
 
 namespace
 {
-int usage()
+/// Bad arguments: what is wrong, then the usage; exit code 2.
+int usage(const std::string& why = "")
 {
-  std::cerr << "usage: ssg_plan --scene FILE [--task N] [--planner rrtconnect|rrtstar] [--seed S]\n"
+  if (!why.empty())
+    std::cerr << "ssg_plan: " << why << "\n";
+  std::cerr << "usage: ssg_plan --scene FILE [--task N|NAME] [--planner rrtconnect|rrtstar] [--seed S]\n"
                "                [--time-limit T] [--baseline centralized] [--json OUT.json] [--robots-dir DIR]\n";
   return 2;
 }
@@ -19,63 +23,87 @@ int usage()
 
 int main(int argc, char** argv)
 {
-  std::string scene, json, robots_dir;
-  int task = -1;
+  std::string scene, json, robots_dir, task;
   ssg::ManipulationOptions opt;
-  try
+  for (int i = 1; i < argc; ++i)
   {
-    for (int i = 1; i < argc; ++i)
+    const std::string a = argv[i];
+    if (a.rfind("--", 0) != 0)
+      return usage("unexpected argument '" + a + "'");
+    if (i + 1 >= argc)
+      return usage(a + " needs a value");
+    const std::string v = argv[++i];
+    try
     {
-      const std::string a = argv[i];
-      const bool has = i + 1 < argc;
-      if (a == "--scene" && has)
-        scene = argv[++i];
-      else if (a == "--task" && has)
-        task = std::stoi(argv[++i]);
-      else if (a == "--planner" && has)
+      if (a == "--scene")
+        scene = v;
+      else if (a == "--task")
+        task = v;
+      else if (a == "--planner")
       {
-        const std::string p = argv[++i];
-        if (p == "rrtconnect")
+        if (v == "rrtconnect")
           opt.motion.planner = ssg::PlanOptions::RRT_CONNECT;
-        else if (p == "rrtstar")
+        else if (v == "rrtstar")
           opt.motion.planner = ssg::PlanOptions::RRT_STAR;
         else
-          return usage();
+          return usage("--planner: '" + v + "' is neither rrtconnect nor rrtstar");
       }
-      else if (a == "--seed" && has)
-        opt.motion.seed = std::stoull(argv[++i]);
-      else if (a == "--time-limit" && has)
-        opt.motion.time_limit = std::stod(argv[++i]);
-      else if (a == "--baseline" && has)
+      else if (a == "--seed")
       {
-        if (std::string(argv[++i]) != "centralized")
-          return usage();
+        if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos)
+          return usage("--seed: '" + v + "' is not a whole number >= 0");
+        opt.motion.seed = std::stoull(v);
+      }
+      else if (a == "--time-limit")
+      {
+        std::size_t used = 0;
+        const double t = std::stod(v, &used);
+        if (used != v.size() || !std::isfinite(t) || t <= 0.0)
+          return usage("--time-limit: '" + v + "' is not a time > 0 [s]");
+        opt.motion.time_limit = t;
+      }
+      else if (a == "--baseline")
+      {
+        if (v != "centralized")
+          return usage("--baseline: '" + v + "' is not centralized");
         opt.centralized = true;
       }
-      else if (a == "--json" && has)
-        json = argv[++i];
-      else if (a == "--robots-dir" && has)
-        robots_dir = argv[++i];
+      else if (a == "--json")
+        json = v;
+      else if (a == "--robots-dir")
+        robots_dir = v;
       else
-        return usage();
+        return usage("unknown option " + a);
+    }
+    catch (const std::exception&)
+    {
+      return usage(a + ": '" + v + "' is not a number");
     }
   }
-  catch (const std::exception&)
-  {
-    return usage();
-  }
   if (scene.empty())
-    return usage();
+    return usage("--scene is missing");
   try
   {
     ssg::WorldOptions wo;
     wo.robots_dir = robots_dir;
     const ssg::World world = ssg::World::load(scene, wo);
-    if (task >= static_cast<int>(world.scene().tasks.size()))
+    // --task: an index into the scene's tasks, or a task's name.
+    const auto& tasks = world.scene().tasks;
+    int only = -1;
+    if (!task.empty())
     {
-      std::cerr << "ssg_plan: the scene has " << world.scene().tasks.size() << " tasks; --task " << task
-                << " does not exist\n";
-      return 1;
+      for (std::size_t k = 0; k < tasks.size(); ++k)
+        if (tasks[k].name == task || std::to_string(k) == task)
+          only = static_cast<int>(k);
+      if (only < 0)
+      {
+        std::string names;
+        for (std::size_t k = 0; k < tasks.size(); ++k)
+          names += (k ? ", " : "") + std::to_string(k) + " " + tasks[k].name;
+        std::cerr << "ssg_plan: --task " << task << " does not exist; the scene's tasks: "
+                  << (names.empty() ? "none" : names) << "\n";
+        return 1;
+      }
     }
     ssg::ManipulationPlanner planner(world);
     std::vector<ssg::TaskPlan> plans;
@@ -83,7 +111,7 @@ int main(int argc, char** argv)
     bool all_ok = true;
     for (std::size_t i = 0; i < world.scene().tasks.size(); ++i)
     {
-      if (task >= 0 && static_cast<int>(i) != task)
+      if (only >= 0 && static_cast<int>(i) != only)
         continue;
       const auto& t = world.scene().tasks[i];
       ssg::TaskPlan tp = planner.plan(t.object, t.goal, opt);
