@@ -18,7 +18,7 @@
 // leg) and how long the plan takes to run.
 // --voxels RES: each scene with obstacles again with them as the voxels of an octree
 // (RES m), as perception gives them (SSG and the certified baseline).
-// For tuning: --no-baseline (SSG only), --cap M and --range RAD (PlanOptions::clearance_cap, range).
+// For tuning: --no-baseline (SSG only, rows too), --cap M and --range RAD (PlanOptions::clearance_cap, range).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -176,7 +176,7 @@ void breakdown(const std::string& scene, const std::string& task, const Stats& s
 /// Rows of 2..@p max arms made by @p scene (n -> scene text), written to a temporary
 /// directory: SSG and the baseline on each (the discrete baseline with @p discrete).
 void rows(const std::string& family, const std::function<std::string(int)>& scene, int max, int seeds,
-          double time_limit, bool discrete, const std::string& robots_dir, std::FILE* csv)
+          double time_limit, bool baseline, bool discrete, const std::string& robots_dir, std::FILE* csv)
 {
   const auto dir = std::filesystem::temp_directory_path() / "ssg_bench_rows";
   std::filesystem::create_directories(dir);
@@ -189,6 +189,8 @@ void rows(const std::string& family, const std::function<std::string(int)>& scen
     const ssg::World world = ssg::World::load(file.string(), wo);
     const auto& task = world.scene().tasks.at(0);
     row(world.scene().name, task.name, "ssg", run(world, task, seeds, time_limit, false), csv, n);
+    if (!baseline)
+      continue;
     row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, n);
     if (discrete)
       row(world.scene().name, task.name, "centralized-discrete", run(world, task, seeds, time_limit, true, true),
@@ -248,6 +250,9 @@ int benchMain(int argc, char** argv)
       voxels = std::stod(argv[++i]);
     else if (a == "--csv" && i + 1 < argc)
       csv_path = argv[++i];
+    else if (a.rfind("--", 0) == 0)
+      throw std::invalid_argument("unknown option or missing value: " + a +
+                                  " (the options are at the top of src/ssg_planner/bench/bench_plan.cpp)");
     else
       scenes.push_back(a);
   }
@@ -291,8 +296,9 @@ int benchMain(int argc, char** argv)
       }
     }
   }
-  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, discrete, robots_dir, csv);
-  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, false, robots_dir, csv);
+  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, robots_dir, csv);
+  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, robots_dir,
+       csv);
   if (csv)
     std::fclose(csv);
   return 0;
