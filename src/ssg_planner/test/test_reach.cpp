@@ -27,6 +27,38 @@ TEST(ReachSphere, PlanarArmsReachTheSumOfTheirLinks)
   EXPECT_TRUE(s3.center.isZero(1e-12));
 }
 
+TEST(ReachSphere, InnerRadiusBoundsTheToolFromBelow)
+{
+  // A single link reaches its circle only; 0.5 and 0.1 m links no nearer than 0.4 m;
+  // 0.3 0.3 0.15 m folds back onto the centre.
+  for (const auto& [links, inner] : std::vector<std::pair<std::string, double>>{
+           {"0.3", 0.3}, {"0.5 0.1", 0.4}, {"0.3 0.3 0.15", 0.0}})
+  {
+    SCOPED_TRACE(links);
+    const auto a = arm("planar_arm", "base_link", "tool_link", {{"links", links}});
+    const auto s = ssg::reachSphere(a);
+    EXPECT_NEAR(s.inner, inner, 1e-9);
+    // Every configuration's tool point lies between the two radii, and a bound above 0
+    // is reached: some come within 1 mm of it.
+    std::mt19937_64 rng(3);
+    double nearest = 1e9;
+    for (int k = 0; k < 20000; ++k)
+    {
+      std::vector<double> q;
+      for (const auto& l : a.limits())
+        q.push_back(std::uniform_real_distribution<double>(l.lower, l.upper)(rng));
+      const double d = (a.forward(q).translation() - s.center).norm();
+      EXPECT_GE(d, s.inner - 1e-9);
+      EXPECT_LE(d, s.radius + 1e-9);
+      nearest = std::min(nearest, d);
+    }
+    if (s.inner > 0.0)
+      EXPECT_LT(nearest, s.inner + 1e-3);
+  }
+  // A spatial arm's chain folds onto itself: no inner bound.
+  EXPECT_NEAR(ssg::reachSphere(arm("movo", "left_base_link", "left_ee_link")).inner, 0.0, 1e-9);
+}
+
 TEST(ReachSphere, JacoFromTheShoulder)
 {
   const auto a = arm("movo", "left_base_link", "left_ee_link");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ssg_core/arm_planner.h"
+#include "ssg_core/reach.h"
 
 namespace ssg
 {
@@ -34,6 +35,10 @@ struct HandoffOptions
   /// otherwise often reach over its back to hand over, and its way home would be long
   /// to find and to run.)
   std::vector<double> giver_home;
+  /// The two arms' reach spheres, here in the world frame (radius 0: none given). A
+  /// candidate that puts an arm's tool point outside its sphere, or nearer the centre
+  /// than ReachSphere::inner, is out of its reach without an IK search.
+  ReachSphere giver_reach, receiver_reach;
   double position_tolerance = 1e-3;  ///< [m]
   double angle_tolerance = 0.02;     ///< [rad]
   std::uint64_t seed = 1;

@@ -18,6 +18,9 @@ struct ReachSphere
 {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< x_i in the arm root frame [m]
   double radius = 0.0;                                ///< l_i [m]
+  /// No tool point is nearer x_i than this [m]: the longest of the chain's lengths less
+  /// the others (0 for most arms; a single-link arm reaches its circle only).
+  double inner = 0.0;
 };
 
 /// Sphere from the chain: the centre is the point of the first joint's axis nearest the

@@ -532,6 +532,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     // planar arms: on the planar scenes it found the same handoffs, 0.1 ms later each).
     if (!planar(a))
       ho.giver_home = home_[a];
+    ho.giver_reach = {na.center, na.arm.sphere.radius, na.arm.sphere.inner};
+    ho.receiver_reach = {nb.center, nb.arm.sphere.radius, nb.arm.sphere.inner};
     if (ho.orientation)
     {
       // The receiver takes the other end, from the other side.

@@ -184,6 +184,10 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
   const std::vector<double> qa0 = world.configuration(giver), qb0 = world.configuration(receiver);
   const Eigen::Vector3d axis_line =
       (world.toolPose(receiver, qb0).translation() - world.toolPose(giver, qa0).translation()).normalized();
+  const auto reaches = [&](const ReachSphere& s, const Eigen::Isometry3d& tool) {
+    const double d = (tool.translation() - s.center).norm();
+    return s.radius <= 0.0 || (d <= s.radius + o.position_tolerance && d >= s.inner - o.position_tolerance);
+  };
   int found = 0;
   for (const auto& p : candidates)
   {
@@ -214,12 +218,12 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
     IkOptions giver_ik = ik;
     giver_ik.then = o.giver_home;
     std::vector<double> qa, qb;
-    if (!pa.ik(ta, qa0, giver_ik, qa))
+    if (!reaches(o.giver_reach, ta) || !pa.ik(ta, qa0, giver_ik, qa))
     {
       ++h.no_giver_ik;
       continue;
     }
-    if (!pb.ik(tb, qb0, ik, qb))
+    if (!reaches(o.receiver_reach, tb) || !pb.ik(tb, qb0, ik, qb))
     {
       ++h.no_receiver_ik;
       continue;

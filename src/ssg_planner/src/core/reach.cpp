@@ -57,14 +57,20 @@ ReachSphere reachSphere(const ArmModel& arm)
     s.center = p[0];
   // Points from the centre to the tip: joint origins 2..n, then the tip.
   Eigen::Vector3d last = s.center;
+  double longest = 0.0;
   for (std::size_t k = 1; k < p.size(); ++k)
   {
     const bool is_joint = k < arm.dof();
     if (is_joint && distanceToLine(p[k + 1], p[k], axes[k]) < 1e-6)
       continue;  // joint k spins the next point about itself: skip its origin
-    s.radius += (p[k] - last).norm();
+    const double length = (p[k] - last).norm();
+    s.radius += length;
+    longest = std::max(longest, length);
     last = p[k];
   }
+  // Each length is fixed (its two ends move together), so the tip is no nearer the
+  // centre than the longest less all the others.
+  s.inner = std::max(0.0, 2.0 * longest - s.radius);
   return s;
 }
 
