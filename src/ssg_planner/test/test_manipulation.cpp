@@ -4,6 +4,8 @@
 // says and put within 1 cm of its goal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <map>
 
 #include "../bench/row_scenes.h"
@@ -412,6 +414,132 @@ TEST(Manipulation, BadInputHasItsOwnCode)
   ssg::ManipulationPlanner p2(far);
   const auto tp = p2.plan("o1", at(0.6, -0.15, 0), o);
   EXPECT_EQ(tp.code, ssg::TaskCode::DISCONNECTED) << tp.message;
+}
+
+TEST(Manipulation, SpaceTimeCheckFindsArmsThatMeetOnlyWhenBothMove)
+{
+  // Two neighbours of the six-arm ring, 0.5 m apart, their 0.3 m links side by side at
+  // home, each swinging on its own (the other at home). Both swung towards each other,
+  // they overlap by 0.1 m; r3 swinging away instead, they never touch. (The ring with a
+  // second puck, out of the way.)
+  std::ifstream in(ssg_test::scenesDir() + "/planar_6arm.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string objects = "objects:\n";
+  ASSERT_NE(text.find(objects), std::string::npos);
+  text.insert(text.find(objects) + objects.size(),
+              "  - {name: puck2, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [0.0, -1.5, 0.0]}}\n");
+  const std::string file = ssg_test::tempDir() + "/planar_6arm_two_pucks.yaml";
+  std::ofstream(file) << text;
+  ssg::WorldOptions wo;
+  wo.cache_dir = ssg_test::tempDir() + "/reach";
+  wo.robots_dir = ssg_test::robotsDir();
+  const ssg::World world = ssg::World::load(file, wo);
+  ssg::ManipulationPlanner planner(world);
+  ssg::CollisionWorld& cw = planner.collisionWorld();
+  auto swing = [&](std::size_t arm, double to) {
+    ssg::TaskPlan tp;
+    tp.code = ssg::TaskCode::SUCCESS;
+    tp.object = arm == 1 ? "puck" : "puck2";  // each task its own
+    tp.sequence = {static_cast<int>(arm)};
+    ssg::Leg leg;
+    leg.arm = static_cast<int>(arm);
+    leg.purpose = "swing";
+    const auto& m = cw.armModel(planner.collisionArm(arm));
+    leg.trajectory = ssg::timePath({planner.home(arm), {to}}, m.jointNames(), m.limits(), 1.0, 0.05);
+    tp.legs.push_back(leg);
+    // Alone, the swing is free.
+    for (const auto& q : leg.trajectory.q)
+      EXPECT_FALSE(cw.inCollision(planner.collisionArm(arm), q));
+    return tp;
+  };
+  ASSERT_EQ(world.arms()[1].id, "r2/arm");
+  ASSERT_EQ(world.arms()[2].id, "r3/arm");
+  const auto meet = ssg::scheduleTasks(planner, {swing(1, -M_PI / 2), swing(2, M_PI / 2)});
+  EXPECT_FALSE(meet.concurrent[1]);
+  EXPECT_GT(meet.offsets[1], 0.0);
+  const auto apart = ssg::scheduleTasks(planner, {swing(1, -M_PI / 2), swing(2, -M_PI / 2)});
+  EXPECT_TRUE(apart.concurrent[1]);
+  EXPECT_DOUBLE_EQ(apart.offsets[1], 0.0);
+
+  // A brush between samples: both swing out and back, just far enough to touch for a
+  // moment, at 2.5 s. Sampled every 1 s they never touch; the check, asked for steps of
+  // up to 1 s, still finds it.
+  const int c2 = planner.collisionArm(1), c3 = planner.collisionArm(2);
+  auto touch = [&](double phi) {
+    cw.setConfiguration(c3, {phi});
+    const bool hit = cw.inCollision(c2, {-phi});
+    cw.setConfiguration(c3, planner.home(2));
+    return hit;
+  };
+  double lo = 0.0, hi = M_PI / 2;  // free, touching
+  ASSERT_FALSE(touch(lo));
+  ASSERT_TRUE(touch(hi));
+  while (hi - lo > 1e-4)
+    (touch(0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
+  const double phi = hi + 0.02;
+  auto brush = [&](std::size_t arm, double sign) {
+    ssg::TaskPlan tp = swing(arm, sign * phi);
+    ssg::Leg& leg = tp.legs[0];
+    const auto& m = cw.armModel(planner.collisionArm(arm));
+    leg.trajectory =
+        ssg::timePath({planner.home(arm), {sign * phi}, planner.home(arm)}, m.jointNames(), m.limits(), 1.0, 0.05);
+    const auto& q = leg.trajectory.q;
+    const auto apex = std::max_element(q.begin(), q.end(), [&](const auto& x, const auto& y) {
+      return std::abs(x[0]) < std::abs(y[0]);
+    });
+    leg.start_time = 2.5 - leg.trajectory.t[static_cast<std::size_t>(apex - q.begin())];
+    EXPECT_GE(leg.start_time, 0.0);
+    return tp;
+  };
+  const std::vector<ssg::TaskPlan> brushes{brush(1, -1.0), brush(2, 1.0)};
+  auto at = [&](const ssg::TaskPlan& tp, double t) {
+    const auto& leg = tp.legs[0];
+    const auto& tr = leg.trajectory;
+    const double local = std::clamp(t - leg.start_time, 0.0, tr.duration());
+    std::size_t k = 1;
+    while (k + 1 < tr.t.size() && tr.t[k] < local)
+      ++k;
+    const double f = (local - tr.t[k - 1]) / (tr.t[k] - tr.t[k - 1]);
+    return std::vector<double>{tr.q[k - 1][0] + f * (tr.q[k][0] - tr.q[k - 1][0])};
+  };
+  auto touchAt = [&](double t) {
+    cw.setConfiguration(c3, at(brushes[1], t));
+    const bool hit = cw.inCollision(c2, at(brushes[0], t));
+    cw.setConfiguration(c3, planner.home(2));
+    return hit;
+  };
+  bool touched = false;
+  for (double t = 0.0; t < 6.0; t += 0.001)
+    touched |= touchAt(t);
+  ASSERT_TRUE(touched) << "the two arms should touch for a moment";
+  for (double t = 0.0; t < 6.0; t += 1.0)
+    ASSERT_FALSE(touchAt(t)) << "at t " << t << " s: the brush should fall between whole seconds";
+  const auto brushed = ssg::scheduleTasks(planner, brushes, 1.0);
+  EXPECT_FALSE(brushed.concurrent[1]);
+
+  // What a task puts down stays there: r2 carries the puck to -60 deg, lets it go and
+  // goes home; long after, r3 swings (another object its task's) through where the puck
+  // lies (to 90 deg), or short of it (to 30 deg). Two tasks that move one object never
+  // run together.
+  ssg::TaskPlan put = swing(1, -M_PI / 3);
+  put.legs[0].kind = ssg::Leg::TRANSFER;  // the puck at the tool point
+  ssg::TaskPlan back = swing(1, 0.0);
+  {
+    const auto& m = cw.armModel(c2);
+    back.legs[0].trajectory = ssg::timePath({{-M_PI / 3}, planner.home(1)}, m.jointNames(), m.limits(), 1.0, 0.05);
+  }
+  back.legs[0].start_time = put.legs[0].trajectory.duration();
+  put.legs.push_back(back.legs[0]);
+  put.events = {{ssg::GraspEvent::GRASP, 1, 0.0}, {ssg::GraspEvent::RELEASE, 1, back.legs[0].start_time}};
+  auto later = [&](double to, const std::string& object) {
+    ssg::TaskPlan tp = swing(2, to);
+    tp.legs[0].start_time = 10.0;
+    tp.object = object;
+    return tp;
+  };
+  EXPECT_FALSE(ssg::scheduleTasks(planner, {put, later(M_PI / 2, "puck2")}).concurrent[1]);
+  EXPECT_TRUE(ssg::scheduleTasks(planner, {put, later(M_PI / 6, "puck2")}).concurrent[1]);
+  EXPECT_FALSE(ssg::scheduleTasks(planner, {put, later(M_PI / 6, "puck")}).concurrent[1]);
 }
 
 TEST(Manipulation, DisjointPairsRunConcurrentlySharedArmsWait)

@@ -129,6 +129,12 @@ public:
   /// not touch [m], exact; 0 when in contact; @p cap when it is at least that.
   double clearance(int arm, const std::vector<double>& q,
                    double cap = std::numeric_limits<double>::infinity()) const;
+  /// Least distance between the parts (links and held objects) of arms @p a and @p b at
+  /// their configurations [m], exact; @p cap when it is at least that; 0 in contact.
+  /// Allowed pairs are left out.
+  double armsDistance(int a, int b, double cap = std::numeric_limits<double>::infinity()) const;
+  /// The same between arm @p a's parts and the free object @p id (@p cap when there is none).
+  double objectDistance(int a, const std::string& id, double cap = std::numeric_limits<double>::infinity()) const;
   /// For certified motion checks: -1 when arm @p arm at @p q touches anything it may not,
   /// else a lower bound on its clearance() that is at most @p cap [m] (0 when it is free
   /// but too close to bound). Cheaper than clearance(); with @p cap 0, inCollision().

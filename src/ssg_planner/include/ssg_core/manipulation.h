@@ -147,10 +147,12 @@ struct Schedule
   std::vector<bool> concurrent;  ///< per plan: runs at the same time as an earlier one
 };
 
-/// Schedules task plans (thesis Fig. 3.5, Scheme 2): a plan whose arm sequence shares no
-/// arm with the plans already placed runs from time 0 when a space-time check finds no
-/// contact, every @p dt, between its arms (and object) and theirs; otherwise it starts
-/// when they have all ended. Failed plans are skipped (offset 0, not concurrent).
+/// Schedules task plans (thesis Fig. 3.5, Scheme 2): a plan whose robots and object
+/// share none with the plans already placed runs from time 0 when a certified
+/// space-time check shows that its arms (and held object) never touch theirs, nor the
+/// objects put down; else it starts when they have all ended. The check steps in time by at most @p dt [s],
+/// less where the parts' distance and the arms' speed bounds need it (see
+/// manipulation.cpp). Failed plans are skipped (offset 0, not concurrent).
 Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>& plans, double dt = 0.05);
 
 /// The plan as the JSON of `ssg_plan --json` (schema in the README).

@@ -1460,6 +1460,46 @@ double CollisionWorld::clearance(int a, const std::vector<double>& q, double cap
   return best;
 }
 
+namespace
+{
+/// Calls @p f with each of an arm's parts: its links' elements, then its held object.
+template <class Arm, class F>
+void forEachPart(const Arm& arm, F&& f)
+{
+  for (const auto& e : arm.elements)
+    f(*e);
+  if (arm.held)
+    f(*arm.held);
+}
+}  // namespace
+
+double CollisionWorld::armsDistance(int a, int b, double cap) const
+{
+  const Impl& w = *impl_;
+  w.poseOthers(-1);
+  const Impl::Arm &x = w.arms.at(a), &y = w.arms.at(b);
+  if (boxDistance2(x.lo, x.hi, y.lo, y.hi) >= cap * cap)
+    return cap;
+  double best = cap;
+  forEachPart(x, [&](const Impl::Element& e) {
+    if (best > 0.0 && boxDistance2(e.lo, e.hi, y.lo, y.hi) < best * best)
+      forEachPart(y, [&](const Impl::Element& f) { best = best > 0.0 ? w.distance(e, f, best) : 0.0; });
+  });
+  return best;
+}
+
+double CollisionWorld::objectDistance(int a, const std::string& id, double cap) const
+{
+  const Impl& w = *impl_;
+  const auto it = w.objects.find(id);
+  if (it == w.objects.end())
+    return cap;
+  w.poseOthers(-1);
+  double best = cap;
+  forEachPart(w.arms.at(a), [&](const Impl::Element& e) { best = best > 0.0 ? w.distance(e, *it->second, best) : 0.0; });
+  return best;
+}
+
 std::vector<SweepChannel> CollisionWorld::sweepChannels(int a) const
 {
   const Impl::Arm& arm = impl_->arms.at(a);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <iomanip>
@@ -803,61 +804,114 @@ Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>
   const World& world = planner.world();
   std::vector<std::size_t> placed;
   auto arms_of = [&](const TaskPlan& tp) { return std::set<int>(tp.sequence.begin(), tp.sequence.end()); };
-  // Every arm of the given plans where it is at time t (the others at home), with the
-  // objects held then; true when an arm of plan i touches anything.
+  // Where each plan's object ends: from its last release on, at the pose its last holder
+  // let it go (plan time; infinity for a plan that never puts it down).
+  std::vector<double> placed_at(plans.size(), std::numeric_limits<double>::infinity());
+  std::vector<Eigen::Isometry3d> placed_pose(plans.size(), Eigen::Isometry3d::Identity());
+  for (std::size_t p = 0; p < plans.size(); ++p)
+    for (const auto& ev : plans[p].events)
+    {
+      // A release after which nobody holds it (at a handoff, the receiver does).
+      Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity(), after;
+      std::vector<double> q;
+      if (ev.kind == GraspEvent::RELEASE && holderAt(plans[p], ev.time, after) < 0 &&
+          holderAt(plans[p], ev.time - 1e-9, grasp) == ev.arm && configurationAt(plans[p], ev.arm, ev.time, q))
+      {
+        placed_at[p] = ev.time;
+        placed_pose[p] = cw.toolPose(planner.collisionArm(static_cast<std::size_t>(ev.arm)), q) * grasp;
+      }
+    }
+  // A certified space-time check of plan i against the plans `others`: at time t every
+  // arm is where its plan has it (the others at home), each held object in its gripper,
+  // each object put down by then where it was put. Over [t, t + h] no point of an arm
+  // that moves then travels more than h * rate (rate = sum_j sweepRadii_j velocity_j,
+  // the velocity limits that the trajectories keep), so two parts of different plans d
+  // apart at t cannot meet while h * (the sum of their rates) < d. Each step is the
+  // longest that this clears, up to dt, and ends at the next grasp or release (which
+  // change the parts); a pair that a step of 1 ms cannot clear (or that touches) is a
+  // clash. Contacts within a plan were checked by its planning.
   auto clash = [&](std::size_t i, const std::vector<std::size_t>& others) {
     std::vector<std::size_t> all(others);
     all.push_back(i);
     double end = 0.0;
     for (std::size_t p : all)
       end = std::max(end, sc.offsets[p] + planEnd(plans[p]));
-    bool hit = false;
-    for (double t = 0.0; t <= end + 1e-9 && !hit; t += dt)
+    constexpr double MIN_STEP = 1e-3;  // [s]
+    struct Part
     {
+      int arm;      // collision-world arm
+      double rate;  // how fast its points may move over [t, t + dt] [m/s]
+    };
+    bool hit = false;
+    for (double t = 0.0; t <= end + 1e-9 && !hit;)
+    {
+      double step = dt;
       std::vector<int> holding;
+      std::vector<Part> mine, theirs;
       for (std::size_t a = 0; a < world.arms().size(); ++a)
         cw.setConfiguration(planner.collisionArm(a), planner.home(a));
       for (std::size_t p : all)
       {
         const double local = t - sc.offsets[p];
+        for (const auto& ev : plans[p].events)
+          if (ev.time > local + 1e-9)
+            step = std::min(step, ev.time - local);
+        const BodySpec* body = world.scene().object(plans[p].object);
+        cw.removeObject(plans[p].object);  // not where the scene had it, or planned around there
+        Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
+        // (Events within 1e-9 s count as come: the steps end at them.)
+        const int h = local >= 0.0 ? holderAt(plans[p], local + 1e-9, grasp) : -1;
         for (int a : plans[p].sequence)
         {
+          const int c = planner.collisionArm(static_cast<std::size_t>(a));
           std::vector<double> q;
           if (local >= 0.0 && configurationAt(plans[p], a, local, q))
-            cw.setConfiguration(planner.collisionArm(a), q);
+            cw.setConfiguration(c, q);
+          if (a == h)
+          {
+            cw.attach(c, plans[p].object, body->shape, grasp);
+            holding.push_back(c);
+          }
+          bool moving = false;
+          for (const auto& leg : plans[p].legs)
+            moving |= leg.arm == a && leg.start_time < local + dt && leg.start_time + leg.trajectory.duration() > local;
+          double rate = 0.0;
+          if (moving)
+          {
+            const auto radii = cw.sweepRadii(c);  // with the held object
+            const auto& limits = cw.armModel(c).limits();
+            for (std::size_t j = 0; j < radii.size(); ++j)
+              rate += radii[j] * limits[j].velocity;
+          }
+          (p == i ? mine : theirs).push_back({c, rate});
         }
-        Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
-        const int h = local >= 0.0 ? holderAt(plans[p], local, grasp) : -1;
-        if (h >= 0)
-        {
-          const BodySpec* body = world.scene().object(plans[p].object);
-          cw.attach(planner.collisionArm(h), plans[p].object, body->shape, grasp);
-          holding.push_back(planner.collisionArm(h));
-        }
-        else if (local >= 0.0)
-          cw.removeObject(plans[p].object);  // on its way or placed: not where the scene had it
+        if (h < 0 && local + 1e-9 >= placed_at[p])
+          cw.addObject({plans[p].object, body->shape, placed_pose[p]});
       }
-      // A contact between plan i and another plan (their robots' links or objects) is a
-      // clash; contacts within plan i were allowed by its planning (grasps, handoffs).
-      auto ownerOfOthers = [&](const std::string& owner) {
-        for (std::size_t p : others)
-        {
-          if (owner == "object/" + plans[p].object)
-            return true;
-          for (int a : plans[p].sequence)
-            if (owner.rfind(world.scene().robots[world.arms()[a].robot].name + "/", 0) == 0)
-              return true;
-        }
-        return false;
+      // Each pair of parts of plan i and of another plan at distance d (computed up to
+      // what a step of dt could close) bounds the step.
+      auto keep = [&](double d, double closing) {
+        if (d <= 0.0)
+          hit = true;
+        else if (closing > 0.0)
+          step = std::min(step, d / closing);
       };
-      for (int a : plans[i].sequence)
-      {
-        const int ca = planner.collisionArm(a);
-        for (const auto& [x, y] : cw.contacts(ca, cw.configuration(ca)))
-          hit |= ownerOfOthers(x) || ownerOfOthers(y);
-      }
-      for (int ca : holding)
-        cw.detach(ca, false);
+      const auto reach = [&](double closing) { return closing * dt + 1e-6; };
+      const auto placed = [&](std::size_t p) { return t - sc.offsets[p] + 1e-9 >= placed_at[p]; };
+      for (const Part& x : mine)
+        for (const Part& y : theirs)
+          keep(cw.armsDistance(x.arm, y.arm, reach(x.rate + y.rate)), x.rate + y.rate);
+      for (std::size_t p : others)
+        if (placed(p))
+          for (const Part& x : mine)
+            keep(cw.objectDistance(x.arm, plans[p].object, reach(x.rate)), x.rate);
+      if (placed(i))
+        for (const Part& y : theirs)
+          keep(cw.objectDistance(y.arm, plans[i].object, reach(y.rate)), y.rate);
+      for (int c : holding)
+        cw.detach(c, false);
+      hit |= step < MIN_STEP;
+      t += step;
     }
     return hit;
   };
@@ -872,10 +926,14 @@ Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>
         r.insert(world.arms()[a].robot);
       return r;
     };
+    // (and another object: a task that moves an object another moves waits for it)
     bool disjoint = true;
     for (std::size_t p : placed)
+    {
       for (std::size_t r : robots_of(plans[i]))
         disjoint &= !robots_of(plans[p]).count(r);
+      disjoint &= plans[p].object != plans[i].object;
+    }
     sc.offsets[i] = 0.0;
     if (placed.empty() || (disjoint && !clash(i, placed)))
       sc.concurrent[i] = !placed.empty();
