@@ -18,6 +18,8 @@ echo
 echo "## Handoff planning ($seeds seeds per scene, $chain_seeds per chain, one planning thread)"
 rosrun ssg_planner bench_plan --seeds "$seeds" --chains 8 --fenced-rows 8 --chain-seeds "$chain_seeds" \
   --discrete --voxels 0.02 --robots-dir "$SSG_TOP/config/robots" --csv out/bench_plan.csv \
-  config/scenes/movo_two_tables.yaml config/scenes/planar_6arm.yaml config/scenes/grocery_four_arms.yaml \
+  config/scenes/movo_two_tables.yaml config/scenes/movo_three_tables.yaml config/scenes/planar_3arm.yaml \
+  config/scenes/planar_4arm.yaml config/scenes/planar_6arm.yaml config/scenes/planar_parallel.yaml \
+  config/scenes/grocery_four_arms.yaml \
   | tee out/bench_plan.md
 /usr/bin/python3 scripts/plot_bench.py out/bench_plan.csv out/bench_plan.png

@@ -354,6 +354,28 @@ TEST(Manipulation, GroceryThroughThreeArms)
 // The benchmark's fenced row of three FANUC arms: the can goes f1 -> f2 -> f3 through
 // the two windows in the fences, SSG's plans and the centralised baseline's; SSG's are
 // replayed (the baseline's simultaneous motions are replayed in the test above).
+TEST(Manipulation, MovoHandsOverATallBoxAndPlacesItBesideAnother)
+{
+  // The three-table scene's cereal box (6 x 14 x 20 cm) goes from the left hand to the
+  // right and down onto table 1, 10 cm from a box standing there. Seeds 5 and 20 took it
+  // across its wide side, deep in the palm, where no receiver's wrist had room; seeds 7
+  // to 18 found places that they could not lower it onto.
+  const ssg::World world = load("movo_three_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(1);
+  ASSERT_EQ(task.object, "cereal");
+  for (std::uint64_t seed = 1; seed <= 20; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"movo/left", "movo/right"}));
+    expectSoundPlan(world, tp, task.goal);
+  }
+}
+
 TEST(Manipulation, FencedRowHandsThroughTheWindows)
 {
   ssg::WorldOptions wo;

@@ -100,7 +100,9 @@ public:
   ~ManipulationPlanner();
 
   /// Plans carrying @p object to @p goal (world frame). The collision world is put back
-  /// as it was after each plan.
+  /// as it was after each plan. A box that no handoff can take from the grasp found is
+  /// planned again, taken across the faces it is least deep behind (the times are those
+  /// of both).
   TaskPlan plan(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options);
 
   /// Plans one arm's motion of a leg: World arm @p arm from @p start to @p goal, in the
@@ -125,6 +127,9 @@ public:
   const World& world() const { return world_; }
 
 private:
+  /// plan() once; with @p across_faces a box is taken across a side face only.
+  TaskPlan planOnce(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options,
+                    bool across_faces);
   void build();
   /// Puts the collision world back as built: arms home, objects where the World has
   /// them, the allowed pairs as they were.

@@ -1,5 +1,6 @@
 #include "ssg_core/manipulation.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -131,6 +132,24 @@ void ManipulationPlanner::build()
 
 TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isometry3d& goal,
                                    const ManipulationOptions& opt)
+{
+  TaskPlan tp = planOnce(object, goal, opt, false);
+  // A box taken from any side may sit so deep in the palm that a receiver's wrist has no
+  // room at the handoff: then again, taken across the faces it is least deep behind.
+  const BodySpec* body = world_.scene().object(object);
+  if (tp.code != TaskCode::NO_MEET_POINT || !body || body->shape.type != Shape::BOX)
+    return tp;
+  TaskPlan again = planOnce(object, goal, opt, true);
+  again.t_sequence += tp.t_sequence;
+  again.t_meet_points += tp.t_meet_points;
+  again.t_motion += tp.t_motion;
+  again.t_ik += tp.t_ik;
+  again.t_total += tp.t_total;
+  return again;
+}
+
+TaskPlan ManipulationPlanner::planOnce(const std::string& object, const Eigen::Isometry3d& goal,
+                                       const ManipulationOptions& opt, bool across_faces)
 {
   const auto t0 = Clock::now();
   TaskPlan tp;
@@ -467,9 +486,47 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     cw.setConfiguration(c_first, q_now);
     return up;
   };
+  // The grasp's tool poses, in groups tried in turn: from any side (the roll about the
+  // object's axis free), or (a box, across_faces) across a side face, first across the
+  // faces it is least deep behind.
+  across_faces = across_faces && body->shape.type == Shape::BOX && !planar(first);
+  std::vector<std::vector<Eigen::Isometry3d>> grasp_groups;
+  if (across_faces)
+  {
+    const auto& d = body->shape.dimensions;
+    const std::vector<Eigen::Vector3d> xs{Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX()},
+        ys{Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY()};
+    for (const auto* faces : d[0] <= d[1] ? std::array<const std::vector<Eigen::Vector3d>*, 2>{&xs, &ys}
+                                          : std::array<const std::vector<Eigen::Vector3d>*, 2>{&ys, &xs})
+    {
+      std::vector<Eigen::Isometry3d> goals;
+      for (const auto& dir : *faces)
+        for (const auto& t : bothWays(start_pose, toolInObject(first, -offset, 1.0, dir)))
+          goals.push_back(t);
+      grasp_groups.push_back(goals);
+    }
+  }
+  else
+    grasp_groups.push_back(bothWays(start_pose, toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX())));
+  auto solvePick = [&](std::vector<double>& q, const std::function<bool(const std::vector<double>&)>& accept) {
+    const auto tm = Clock::now();
+    const ArmPlanner p(cw, c_first);
+    IkOptions ik = ikOptions(first);
+    ik.free_roll = !across_faces;
+    const int attempts = 2 * ik.restarts;  // in all, as for the two goals of any side
+    bool found = false;
+    for (const auto& goals : grasp_groups)
+    {
+      ik.restarts = std::max(1, attempts / static_cast<int>(goals.size()));
+      if ((found = p.ik(goals, cw.configuration(c_first), ik, q, accept)))
+        break;
+    }
+    t_motion += ms(tm, Clock::now());
+    t_ik += ms(tm, Clock::now());
+    return found;
+  };
   // The grasp: one with a clear straight approach of 10 cm when there is one (the arm
   // comes to it with its gripper clear of the object), else any.
-  const Eigen::Isometry3d tool_in_object = toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX());
   std::vector<double> q_pre, pre_for;  // the approach found, and the grasp it approaches
   const auto approachable = [&](const std::vector<double>& g) {
     const bool ok = (!lifts || liftable(g)) && offObject(first, g, back(first, g), q_pre, {0.10});
@@ -477,13 +534,12 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       pre_for = g;
     return ok;
   };
-  bool pick_approach = !planar(first) && solveTool(first, start_pose, tool_in_object, q, approachable);
+  bool pick_approach = !planar(first) && solvePick(q, approachable);
   if (pick_approach && pre_for != q)
     pick_approach = offObject(first, q, back(first, q), q_pre, {0.10});
   if (!pick_approach)
   {
-    if (!solveTool(first, start_pose, tool_in_object, q,
-                   lifts ? std::function<bool(const std::vector<double>&)>(liftable) : nullptr))
+    if (!solvePick(q, lifts ? std::function<bool(const std::vector<double>&)>(liftable) : nullptr))
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[first].id + " cannot grasp " + object +
                                                   (lifts ? " and lift it" : ""));
     pick_approach = offObject(first, q, back(first, q), q_pre);
@@ -703,7 +759,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   else
   {
     // The arm at the goal with the object resting on its support, and just above it,
-    // clear of the support.
+    // clear of the support, from where it lowers the object straight down onto it (a
+    // place whose way down is blocked, by a box beside the goal, is passed over).
     const std::vector<double> here = cw.configuration(cl);
     const std::vector<std::string> sup = supports(goal);
     const ArmPlanner p(cw, cl);
@@ -716,7 +773,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       allowSupports(sup, false);  // above the goal, clear of the support too
       const bool up = above(last, q_place, q_up);
       allowSupports(sup, true);
-      return up;
+      return up && p.straightFree(q_up, q_place, opt.motion);
     });
     allowSupports(sup, false);
     t_motion += ms(tm, Clock::now());
@@ -728,7 +785,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       return finish(taskCode(r.code), world_.arms()[last].id + " to the goal: " + r.message);
     addLeg(last, Leg::TRANSFER, "to goal", r, holding);
     allowSupports(sup, true);
-    if (!move(last, q, r))
+    if (!move(last, q, r, true))
       return finish(taskCode(r.code), world_.arms()[last].id + " place: " + r.message);
     addLeg(last, Leg::TRANSFER, "place", r, holding);
     allowSupports(sup, false);
