@@ -202,6 +202,15 @@ double segmentBoxDistance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, co
   return std::sqrt(std::max(0.0, best));
 }
 
+/// Calls @p f with each of an arm's parts: its links' elements, then its held object.
+template <class Arm, class F>
+void forEachPart(const Arm& arm, F&& f)
+{
+  for (const auto& e : arm.elements)
+    f(*e);
+  if (arm.held)
+    f(*arm.held);
+}
 }  // namespace
 
 struct CollisionWorld::Impl
@@ -1253,7 +1262,8 @@ void CollisionWorld::setOctree(std::shared_ptr<const octomap::OcTree> tree)
   e->place(Eigen::Isometry3d::Identity());
   e->tree = tree;
   // Distances known as far as the widest capsule that bounds an arm's element, and the
-  // clearance that the motion checks ask for beyond it (PlanOptions::clearance_cap).
+  // most clearance asked for beyond it: the motion checks' (PlanOptions::clearance_cap,
+  // 0.1 m) and the meet point candidates' (0.15 m).
   double widest = 0.0;
   for (const auto& a : impl_->arms)
     for (const auto& x : a.elements)
@@ -1447,31 +1457,14 @@ double CollisionWorld::clearance(int a, const std::vector<double>& q, double cap
       return best <= 0.0;
     });
   };
-  for (const auto& e : arm.elements)
-    own(*e);
+  forEachPart(arm, own);
   if (arm.held)
-  {
-    own(*arm.held);
     for (const auto& e : arm.elements)
       best = w.distance(*arm.held, *e, best);
-  }
   for (const auto& p : arm.self_pairs)
     best = w.distance(*arm.elements[p.x], *arm.elements[p.y], best);
   return best;
 }
-
-namespace
-{
-/// Calls @p f with each of an arm's parts: its links' elements, then its held object.
-template <class Arm, class F>
-void forEachPart(const Arm& arm, F&& f)
-{
-  for (const auto& e : arm.elements)
-    f(*e);
-  if (arm.held)
-    f(*arm.held);
-}
-}  // namespace
 
 double CollisionWorld::armsDistance(int a, int b, double cap) const
 {
@@ -1496,7 +1489,8 @@ double CollisionWorld::objectDistance(int a, const std::string& id, double cap) 
     return cap;
   w.poseOthers(-1);
   double best = cap;
-  forEachPart(w.arms.at(a), [&](const Impl::Element& e) { best = best > 0.0 ? w.distance(e, *it->second, best) : 0.0; });
+  forEachPart(w.arms.at(a),
+              [&](const Impl::Element& e) { best = best > 0.0 ? w.distance(e, *it->second, best) : 0.0; });
   return best;
 }
 
@@ -1560,12 +1554,7 @@ std::vector<std::string> CollisionWorld::shapeContacts(const Shape& shape, const
   std::vector<int> arm_owners;
   if (!arms)
     for (const auto& a : w.arms)
-    {
-      for (const auto& e : a.elements)
-        arm_owners.push_back(e->owner);
-      if (a.held)
-        arm_owners.push_back(a.held->owner);
-    }
+      forEachPart(a, [&](const Impl::Element& e) { arm_owners.push_back(e.owner); });
   std::vector<std::string> out;
   const double touch = 0.0;
   w.forEachOther(-1, probe->lo, probe->hi, touch, [&](const Impl::Element& y) {

@@ -1,6 +1,5 @@
 #include "ssg_core/manipulation.h"
 
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -494,10 +493,11 @@ TaskPlan ManipulationPlanner::planOnce(const std::string& object, const Eigen::I
   if (across_faces)
   {
     const auto& d = body->shape.dimensions;
-    const std::vector<Eigen::Vector3d> xs{Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX()},
-        ys{Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY()};
-    for (const auto* faces : d[0] <= d[1] ? std::array<const std::vector<Eigen::Vector3d>*, 2>{&xs, &ys}
-                                          : std::array<const std::vector<Eigen::Vector3d>*, 2>{&ys, &xs})
+    std::vector<Eigen::Vector3d> narrow{Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX()},
+        wide{Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY()};
+    if (d[0] > d[1])
+      std::swap(narrow, wide);
+    for (const auto* faces : {&narrow, &wide})
     {
       std::vector<Eigen::Isometry3d> goals;
       for (const auto& dir : *faces)
