@@ -2,6 +2,9 @@
 // kinematics matches shared/reference/robot_facts.md.
 #include <gtest/gtest.h>
 
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+
 #include <cmath>
 #include <random>
 
@@ -14,7 +17,77 @@ ssg::RobotModel load(const std::string& model, const std::map<std::string, std::
 {
   return ssg::RobotModel(ssg::expandXacro(ssg_test::robotsDir() + "/" + model + ".urdf.xacro", args));
 }
+
+/// The model's own kinematics (forward, segment frames, Jacobian) against KDL's
+/// solvers on the same chain, at random configurations.
+void expectKinematicsAsKdl(const ssg::ArmModel& arm, std::uint64_t seed)
+{
+  KDL::ChainFkSolverPos_recursive fk(arm.chain());
+  KDL::ChainJntToJacSolver jac(arm.chain());
+  const unsigned n = static_cast<unsigned>(arm.dof());
+  std::mt19937_64 rng(seed);
+  std::vector<Eigen::Isometry3d> frames;
+  const Eigen::Isometry3d root(Eigen::Translation3d(0.1, -0.2, 0.3) * Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY()));
+  for (int k = 0; k < 200; ++k)
+  {
+    const auto q = arm.randomConfiguration(rng);
+    KDL::JntArray x(n);
+    for (unsigned j = 0; j < n; ++j)
+      x(j) = q[j];
+    KDL::Frame f;
+    ASSERT_GE(fk.JntToCart(x, f), 0);
+    const Eigen::Isometry3d expected = ssg::toEigen(f);
+    EXPECT_TRUE(arm.forward(q).isApprox(expected, 1e-12)) << "configuration " << k;
+    arm.segmentFrames(q.data(), root, frames);
+    ASSERT_EQ(frames.size(), arm.chain().getNrOfSegments());
+    EXPECT_TRUE(frames.back().isApprox(root * expected, 1e-12)) << "configuration " << k;
+    KDL::Jacobian kj(n);
+    ASSERT_GE(jac.JntToJac(x, kj), 0);
+    Eigen::Isometry3d tip;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+    arm.jacobian(q, tip, J);
+    EXPECT_LT((J - kj.data).cwiseAbs().maxCoeff(), 1e-12) << "configuration " << k;
+  }
+}
 }  // namespace
+
+TEST(RobotModel, KinematicsMatchKdlSolvers)
+{
+  const auto movo = load("movo");
+  expectKinematicsAsKdl(movo.arm("left_base_link", "left_ee_link"), 1);
+  expectKinematicsAsKdl(movo.arm("right_base_link", "right_ee_link"), 2);
+  const auto lrmate = load("lrmate200ic");
+  expectKinematicsAsKdl(lrmate.arm("base_link", "tool0"), 3);
+  expectKinematicsAsKdl(lrmate.arm("base_link", "tool_link"), 6);
+  expectKinematicsAsKdl(load("planar_arm", {{"links", "0.3 0.3 0.15"}}).arm("base_link", "tool_link"), 4);
+
+  // A chain by hand with every kind of joint the walk knows, off-axis: a turn about a
+  // slanted axis through an offset origin, a slide, a fixed segment, a turn about x.
+  KDL::Chain chain;
+  const KDL::Vector slant = KDL::Vector(0.3, -0.5, 0.8) / KDL::Vector(0.3, -0.5, 0.8).Norm();
+  chain.addSegment(KDL::Segment(KDL::Joint("a", KDL::Vector(0.1, 0.2, 0.0), slant, KDL::Joint::RotAxis),
+                                KDL::Frame(KDL::Rotation::RPY(0.1, 0.2, 0.3), KDL::Vector(0.3, 0.0, 0.1))));
+  chain.addSegment(KDL::Segment(KDL::Joint("b", KDL::Vector(0.0, 0.1, 0.0), KDL::Vector(0, 0, 1), KDL::Joint::TransAxis),
+                                KDL::Frame(KDL::Rotation::RPY(-0.4, 0.0, 0.2), KDL::Vector(0.0, 0.2, 0.2))));
+  chain.addSegment(KDL::Segment(KDL::Joint("c", KDL::Joint::None), KDL::Frame(KDL::Vector(0.05, 0.0, 0.0))));
+  chain.addSegment(KDL::Segment(KDL::Joint("d", KDL::Joint::RotX), KDL::Frame(KDL::Vector(0.0, 0.0, 0.25))));
+  std::vector<ssg::JointLimits> limits(3, ssg::JointLimits{-2.0, 2.0, 1.0, false});
+  limits[1] = {-0.2, 0.3, 0.1, false};
+  expectKinematicsAsKdl(ssg::ArmModel(chain, {"a", "b", "d"}, limits, "root", "tip"), 5);
+
+  // A joint with a scale would move otherwise: refused when the model is made.
+  KDL::Chain scaled;
+  scaled.addSegment(KDL::Segment(KDL::Joint("s", KDL::Joint::RotZ, 2.0), KDL::Frame(KDL::Vector(0.3, 0, 0))));
+  try
+  {
+    ssg::ArmModel(scaled, {"s"}, {ssg::JointLimits{-1.0, 1.0, 1.0, false}}, "root", "tip");
+    ADD_FAILURE() << "a scaled joint was accepted";
+  }
+  catch (const ssg::ModelError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("scale or an offset"), std::string::npos) << e.what();
+  }
+}
 
 TEST(RobotModel, LrMateZeroPoseMatchesFacts)
 {
@@ -104,6 +177,25 @@ TEST(RobotModel, JacobianMatchesFiniteDifferencesAndLocalIkConverges)
     }
   }
   EXPECT_GE(converged, 45);
+}
+
+TEST(RobotModel, LocalIkGivesUpOnATargetOutOfReach)
+{
+  // Out of reach, the error levels off far from zero: the solve stops within a few
+  // steps of that, not after crawling on for its 100.
+  const auto robot = load("movo");
+  const auto arm = robot.arm("left_base_link", "left_ee_link");
+  std::mt19937_64 rng(9);
+  for (int n = 0; n < 20; ++n)
+  {
+    Eigen::Isometry3d far = arm.forward(arm.randomConfiguration(rng));
+    far.translation() = 3.0 * far.translation().normalized();
+    std::vector<double> q;
+    int iterations = 0;
+    EXPECT_FALSE(arm.localIk(arm.randomConfiguration(rng), far, 0.3, q, 100, &iterations));
+    EXPECT_LT(iterations, 30) << "target " << n;
+    EXPECT_TRUE(std::isfinite(q[0]));
+  }
 }
 
 TEST(RobotModel, MovoArmMountsAndForwardPointingArms)

@@ -43,6 +43,24 @@ struct JointLimits
 class ArmModel
 {
 public:
+  /// One segment of the chain, as the fast kinematics walk it (in the segment's parent
+  /// frame): its joint, a rotation about `axis` through `origin` or a translation along
+  /// `axis` (or none), then `tip`, the segment's tip frame at joint value 0.
+  struct Segment
+  {
+    enum Type
+    {
+      FIXED,
+      REVOLUTE,
+      PRISMATIC
+    } type = FIXED;
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ(), origin = Eigen::Vector3d::Zero();
+    Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d tip_from_origin = Eigen::Vector3d::Zero();  ///< tip.translation() - origin
+  };
+
+  /// @throws ModelError for a joint whose motion the fast kinematics would get wrong
+  /// (checked against KDL's solver).
   ArmModel(KDL::Chain chain, std::vector<std::string> joint_names, std::vector<JointLimits> limits,
            std::string root, std::string tip);
 
@@ -53,8 +71,12 @@ public:
   const std::string& tip() const { return tip_; }
   std::size_t dof() const { return joint_names_.size(); }
 
+  const std::vector<Segment>& segments() const { return segments_; }
   /// Pose of the tip link in the root link frame at configuration @p q (size dof()).
   Eigen::Isometry3d forward(const std::vector<double>& q) const;
+  /// Every segment's tip frame at @p q (dof() values), with the root at @p root:
+  /// frames[s] after segment s, the last the tip. No allocation once @p frames is sized.
+  void segmentFrames(const double* q, const Eigen::Isometry3d& root, std::vector<Eigen::Isometry3d>& frames) const;
   /// Poses in the root frame of every movable joint's frame, then the tip, at @p q.
   std::vector<Eigen::Isometry3d> jointFrames(const std::vector<double>& q) const;
   /// Joint axes in the root frame at @p q, one per movable joint (unit vectors).
@@ -64,11 +86,11 @@ public:
   /// A configuration drawn uniformly within the limits (continuous joints in [-pi, pi]).
   std::vector<double> randomConfiguration(std::mt19937_64& rng) const;
   /// The tip pose and the geometric Jacobian at @p q, both in the root frame: column j
-  /// is joint j's [linear; angular] velocity of the tip point (KDL).
+  /// is joint j's [linear; angular] velocity of the tip point (as KDL's).
   void jacobian(const std::vector<double>& q, Eigen::Isometry3d& tip,
                 Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const;
   /// One local inverse-kinematics solve: damped least squares (Levenberg-Marquardt) on
-  /// KDL's forward kinematics and Jacobian, from @p seed toward the tip pose @p target
+  /// the forward kinematics and Jacobian, from @p seed toward the tip pose @p target
   /// (root frame). The orientation error counts @p rot_weight m per rad (0: position
   /// only). @p q holds where it stopped; @return true when it converged (the caller
   /// checks limits and tolerances). @p iterations, when given, counts the steps.
@@ -76,7 +98,11 @@ public:
                std::vector<double>& q, int max_iterations = 100, int* iterations = nullptr) const;
 
 private:
+  /// The tip pose and, when @p J is given, the Jacobian, in one walk of the chain.
+  void kinematics(const double* q, Eigen::Isometry3d& tip, Eigen::Matrix<double, 6, Eigen::Dynamic>* J) const;
+
   KDL::Chain chain_;
+  std::vector<Segment> segments_;
   std::vector<std::string> joint_names_;
   std::vector<JointLimits> limits_;
   std::string root_, tip_;

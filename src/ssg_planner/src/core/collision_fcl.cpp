@@ -298,22 +298,14 @@ struct CollisionWorld::Impl
 
   /// A chain segment for forward kinematics: a joint (rotation about `axis` through
   /// `origin`, or translation along it) followed by the fixed `tip`.
-  struct Segment
-  {
-    int type = 0;  // 0 fixed, 1 revolute, 2 prismatic (through KDL)
-    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ(), origin = Eigen::Vector3d::Zero();
-    Eigen::Isometry3d tip = Eigen::Isometry3d::Identity();
-    Eigen::Vector3d tip_from_origin = Eigen::Vector3d::Zero();  // tip.translation() - origin
-    double span = 0.0;  // largest distance of its frame's origin from the previous frame's [m]
-    const KDL::Segment* kdl = nullptr;
-  };
-
   struct Arm
   {
     std::string id;
     int robot = 0;
     std::shared_ptr<const ArmModel> model;
-    std::vector<Segment> segments;
+    /// Per segment of the chain: the largest distance of its frame's origin from the
+    /// previous frame's [m].
+    std::vector<double> spans;
     Eigen::Isometry3d root_in_base = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d base = Eigen::Isometry3d::Identity();  // root in the world
     std::vector<double> q;
@@ -333,18 +325,18 @@ struct CollisionWorld::Impl
     int tip_segment = -1;
     /// Clearance channels (CollisionWorld::sweepChannels): the two parts of each, as
     /// pieces: kWorld, -1 (the arm root), a chain segment, or the held object
-    /// (segments.size()); channel_of[piece index pair] the channel.
+    /// (spans.size()); channel_of[piece index pair] the channel.
     std::vector<std::pair<int, int>> channel_parts;
     std::vector<int> channel_of;
     /// Where the pair of pieces (lo, hi) sits in channel_of.
     std::size_t pairIndex(int lo, int hi) const
     {
-      return static_cast<std::size_t>(lo + 2) * (segments.size() + 3) + static_cast<std::size_t>(hi + 2);
+      return static_cast<std::size_t>(lo + 2) * (spans.size() + 3) + static_cast<std::size_t>(hi + 2);
     }
     int channel(int lo, int hi) const { return channel_of[pairIndex(lo, hi)]; }
     int addChannel(int lo, int hi)
     {
-      const std::size_t n = segments.size() + 3;
+      const std::size_t n = spans.size() + 3;
       channel_of.resize(n * n, -1);
       int& c = channel_of[pairIndex(lo, hi)];
       if (c < 0)
@@ -354,7 +346,7 @@ struct CollisionWorld::Impl
       }
       return c;
     }
-    int heldPiece() const { return static_cast<int>(segments.size()); }
+    int heldPiece() const { return static_cast<int>(spans.size()); }
     /// Runs of elements carried by one segment, with their bounding box.
     struct Group
     {
@@ -490,32 +482,7 @@ struct CollisionWorld::Impl
   /// Places arm @p a's elements at @p q (and records whether that is its own q).
   void pose(Arm& a, const std::vector<double>& q) const
   {
-    frames.resize(a.segments.size());
-    Eigen::Isometry3d f = a.base;
-    std::size_t j = 0;
-    for (std::size_t s = 0; s < a.segments.size(); ++s)
-    {
-      const Segment& seg = a.segments[s];
-      if (seg.type == 1)
-      {
-        // Rotation about the axis through `origin` (Rodrigues), then the fixed tip.
-        double sn, cs;
-        sincos(q[j++], &sn, &cs);
-        const Eigen::Vector3d& k = seg.axis;
-        Eigen::Matrix3d rj;
-        const double v = 1.0 - cs;
-        rj << cs + k.x() * k.x() * v, k.x() * k.y() * v - k.z() * sn, k.x() * k.z() * v + k.y() * sn,
-            k.y() * k.x() * v + k.z() * sn, cs + k.y() * k.y() * v, k.y() * k.z() * v - k.x() * sn,
-            k.z() * k.x() * v - k.y() * sn, k.z() * k.y() * v + k.x() * sn, cs + k.z() * k.z() * v;
-        f.translation() += f.linear() * (seg.origin + rj * seg.tip_from_origin);
-        f.linear() = f.linear() * (rj * seg.tip.linear());
-      }
-      else if (seg.type == 2)
-        f = f * toEigen(seg.kdl->pose(q[j++]));
-      else
-        f = f * seg.tip;
-      frames[s] = f;
-    }
+    a.model->segmentFrames(q.data(), a.base, frames);
     bool first = true;
     for (auto& g : a.groups)
     {
@@ -946,39 +913,20 @@ int CollisionWorld::addRobot(const std::string& name, std::shared_ptr<const Robo
     a.base = base_pose * a.root_in_base;
     a.q.assign(a.model->dof(), 0.0);
     a.tip_segment = static_cast<int>(a.model->chain().getNrOfSegments()) - 1;
-    const KDL::Chain& chain = a.model->chain();
     std::size_t j = 0;
-    for (unsigned s = 0; s < chain.getNrOfSegments(); ++s)
+    for (const ArmModel::Segment& seg : a.model->segments())
     {
-      const KDL::Segment& ks = chain.getSegment(s);
-      const KDL::Joint& kj = ks.getJoint();
-      Impl::Segment seg;
-      seg.kdl = &ks;
-      seg.tip = toEigen(ks.getFrameToTip());
-      seg.axis = Eigen::Vector3d(kj.JointAxis().x(), kj.JointAxis().y(), kj.JointAxis().z());
-      seg.origin = Eigen::Vector3d(kj.JointOrigin().x(), kj.JointOrigin().y(), kj.JointOrigin().z());
-      seg.tip_from_origin = seg.tip.translation() - seg.origin;
-      switch (kj.getType())
-      {
-        case KDL::Joint::None: seg.type = 0; break;
-        case KDL::Joint::RotAxis:
-        case KDL::Joint::RotX:
-        case KDL::Joint::RotY:
-        case KDL::Joint::RotZ: seg.type = 1; break;
-        default: seg.type = 2; break;
-      }
       // How far this segment's frame origin can be from the previous one's.
-      if (seg.type == 1)
-        seg.span = seg.origin.norm() + (seg.tip.translation() - seg.origin).norm();
-      else if (seg.type == 2)
+      double span = seg.tip.translation().norm();
+      if (seg.type == ArmModel::Segment::REVOLUTE)
+        span = seg.origin.norm() + seg.tip_from_origin.norm();
+      else if (seg.type == ArmModel::Segment::PRISMATIC)
       {
         const auto& l = a.model->limits()[j];
-        seg.span = seg.origin.norm() + seg.tip.translation().norm() + std::max(std::abs(l.lower), std::abs(l.upper));
+        span = seg.origin.norm() + seg.tip.translation().norm() + std::max(std::abs(l.lower), std::abs(l.upper));
       }
-      else
-        seg.span = seg.tip.translation().norm();
-      j += seg.type != 0;
-      a.segments.push_back(seg);
+      j += seg.type != ArmModel::Segment::FIXED;
+      a.spans.push_back(span);
     }
     w.arms.push_back(std::move(a));
     robot.arms.push_back(first_arm + static_cast<int>(k));
@@ -1497,7 +1445,7 @@ double CollisionWorld::objectDistance(int a, const std::string& id, double cap) 
 std::vector<SweepChannel> CollisionWorld::sweepChannels(int a) const
 {
   const Impl::Arm& arm = impl_->arms.at(a);
-  const int n_seg = static_cast<int>(arm.segments.size());
+  const int n_seg = static_cast<int>(arm.spans.size());
   // carried[p]: from the origin of the frame of piece p (a segment; the held object: the
   // tip's) to the farthest point of the shapes it carries.
   std::vector<double> carried(static_cast<std::size_t>(n_seg) + 1, 0.0);
@@ -1518,15 +1466,15 @@ std::vector<SweepChannel> CollisionWorld::sweepChannels(int a) const
     double reach = carried[static_cast<std::size_t>(hi < 0 ? 0 : hi)] * (hi >= 0);
     for (int s = last; s >= 0; --s)
     {
-      const Impl::Segment& seg = arm.segments[static_cast<std::size_t>(s)];
+      const ArmModel::Segment& seg = arm.model->segments()[static_cast<std::size_t>(s)];
       double r = 0.0;
-      if (s > lo && seg.type == 1)
-        r = (seg.tip.translation() - seg.origin).norm() + reach;
-      else if (s > lo && seg.type == 2)
+      if (s > lo && seg.type == ArmModel::Segment::REVOLUTE)
+        r = seg.tip_from_origin.norm() + reach;
+      else if (s > lo && seg.type == ArmModel::Segment::PRISMATIC)
         r = 1.0;  // a prismatic joint moves everything beyond it by as much
-      if (seg.type != 0)
+      if (seg.type != ArmModel::Segment::FIXED)
         c.radii.push_back(r);
-      reach += seg.span;
+      reach += arm.spans[static_cast<std::size_t>(s)];
     }
     std::reverse(c.radii.begin(), c.radii.end());
     c.radii.resize(arm.model->dof(), 0.0);  // joints beyond piece hi do not move it

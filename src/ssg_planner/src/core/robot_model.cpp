@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 #include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 #include <urdf_parser/urdf_parser.h>
 
@@ -66,11 +65,149 @@ ArmModel::ArmModel(KDL::Chain chain, std::vector<std::string> joint_names, std::
   , root_(std::move(root))
   , tip_(std::move(tip))
 {
+  // KDL's segment pose at q is its joint's pose at q, then its tip frame; a joint turns
+  // (or slides) the tip about (along) its axis through its origin.
+  for (unsigned s = 0; s < chain_.getNrOfSegments(); ++s)
+  {
+    const KDL::Segment& ks = chain_.getSegment(s);
+    const KDL::Joint& kj = ks.getJoint();
+    Segment seg;
+    seg.tip = toEigen(ks.getFrameToTip());
+    seg.axis = Eigen::Vector3d(kj.JointAxis().x(), kj.JointAxis().y(), kj.JointAxis().z());
+    seg.origin = Eigen::Vector3d(kj.JointOrigin().x(), kj.JointOrigin().y(), kj.JointOrigin().z());
+    seg.tip_from_origin = seg.tip.translation() - seg.origin;
+    switch (kj.getType())
+    {
+      case KDL::Joint::None: seg.type = Segment::FIXED; break;
+      case KDL::Joint::RotAxis:
+      case KDL::Joint::RotX:
+      case KDL::Joint::RotY:
+      case KDL::Joint::RotZ: seg.type = Segment::REVOLUTE; break;
+      default: seg.type = Segment::PRISMATIC; break;
+    }
+    if (seg.type != Segment::FIXED && std::abs(seg.axis.norm() - 1.0) > 1e-9)
+      seg.axis.normalize();
+    segments_.push_back(seg);
+  }
+  if (segments_.size() != chain_.getNrOfSegments() || chain_.getNrOfJoints() != joint_names_.size())
+    throw ModelError("arm " + root_ + "->" + tip_ + ": " + std::to_string(joint_names_.size()) + " joint names for " +
+                     std::to_string(chain_.getNrOfJoints()) + " joints");
+  // A joint with a scale or an offset (not made from a URDF) would move otherwise than
+  // the walk assumes: compare with KDL's solver at a few configurations.
+  KDL::ChainFkSolverPos_recursive fk(chain_);
+  for (const double v : {0.0, 0.7, -1.3})
+  {
+    std::vector<double> q(dof());
+    KDL::JntArray x(static_cast<unsigned>(dof()));
+    for (std::size_t j = 0; j < q.size(); ++j)
+      x(static_cast<unsigned>(j)) = q[j] = v * (0.5 + 0.1 * static_cast<double>(j));
+    KDL::Frame f;
+    fk.JntToCart(x, f);
+    if (!toEigen(f).isApprox(forward(q), 1e-9))
+      throw ModelError("arm " + root_ + "->" + tip_ + ": a joint has a scale or an offset, which is not supported");
+  }
+}
+
+namespace
+{
+/// Frame @p f (a segment's parent frame) moved on through segment @p seg at joint value
+/// @p q; @p z and @p point, when given, receive the joint's axis and (revolute) a point
+/// on it, in f's frame of reference.
+inline void advance(const ArmModel::Segment& seg, double q, Eigen::Isometry3d& f, Eigen::Vector3d* z = nullptr,
+                    Eigen::Vector3d* point = nullptr)
+{
+  switch (seg.type)
+  {
+    case ArmModel::Segment::REVOLUTE:
+    {
+      if (z)
+      {
+        *z = f.linear() * seg.axis;
+        *point = f * seg.origin;
+      }
+      // Rodrigues: the rotation by q about the unit axis k.
+      double sn, cs;
+      sincos(q, &sn, &cs);
+      const Eigen::Vector3d& k = seg.axis;
+      const double v = 1.0 - cs;
+      Eigen::Matrix3d r;
+      r << cs + k.x() * k.x() * v, k.x() * k.y() * v - k.z() * sn, k.x() * k.z() * v + k.y() * sn,
+          k.y() * k.x() * v + k.z() * sn, cs + k.y() * k.y() * v, k.y() * k.z() * v - k.x() * sn,
+          k.z() * k.x() * v - k.y() * sn, k.z() * k.y() * v + k.x() * sn, cs + k.z() * k.z() * v;
+      f.translation() += f.linear() * (seg.origin + r * seg.tip_from_origin);
+      f.linear() = f.linear() * (r * seg.tip.linear());
+      break;
+    }
+    case ArmModel::Segment::PRISMATIC:
+      if (z)
+        *z = f.linear() * seg.axis;
+      f.translation() += f.linear() * (seg.axis * q + seg.tip.translation());
+      f.linear() = f.linear() * seg.tip.linear();
+      break;
+    case ArmModel::Segment::FIXED: f = f * seg.tip; break;
+  }
+}
+}  // namespace
+
+void ArmModel::segmentFrames(const double* q, const Eigen::Isometry3d& root,
+                             std::vector<Eigen::Isometry3d>& frames) const
+{
+  frames.resize(segments_.size());
+  Eigen::Isometry3d f = root;
+  std::size_t j = 0;
+  for (std::size_t s = 0; s < segments_.size(); ++s)
+  {
+    const Segment& seg = segments_[s];
+    advance(seg, seg.type == Segment::FIXED ? 0.0 : q[j++], f);
+    frames[s] = f;
+  }
+}
+
+void ArmModel::kinematics(const double* q, Eigen::Isometry3d& tip, Eigen::Matrix<double, 6, Eigen::Dynamic>* J) const
+{
+  // With a Jacobian: each joint's column holds its axis point and axis on the way out,
+  // its [linear; angular] velocity once the tip is known.
+  if (J)
+    J->resize(6, static_cast<Eigen::Index>(dof()));
+  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
+  Eigen::Index c = 0;
+  for (const Segment& seg : segments_)
+  {
+    if (seg.type == Segment::FIXED || !J)
+    {
+      advance(seg, seg.type == Segment::FIXED ? 0.0 : q[c++], f);
+      continue;
+    }
+    Eigen::Vector3d z, point;
+    advance(seg, q[c], f, &z, &point);
+    if (seg.type == Segment::REVOLUTE)
+      J->col(c) << point, z;
+    else
+      J->col(c) << z, Eigen::Vector3d::Zero();
+    ++c;
+  }
+  tip = f;
+  if (!J)
+    return;
+  c = 0;
+  for (const Segment& seg : segments_)
+  {
+    if (seg.type == Segment::FIXED)
+      continue;
+    if (seg.type == Segment::REVOLUTE)
+      J->col(c).head<3>() = J->col(c).tail<3>().cross(f.translation() - J->col(c).head<3>());
+    ++c;
+  }
 }
 
 Eigen::Isometry3d ArmModel::forward(const std::vector<double>& q) const
 {
-  return jointFrames(q).back();
+  if (q.size() != dof())
+    throw ModelError("arm " + root_ + "->" + tip_ + ": expected " + std::to_string(dof()) + " joint values, got " +
+                     std::to_string(q.size()));
+  Eigen::Isometry3d tip;
+  kinematics(q.data(), tip, nullptr);
+  return tip;
 }
 
 std::vector<Eigen::Isometry3d> ArmModel::jointFrames(const std::vector<double>& q) const
@@ -214,56 +351,43 @@ Eigen::Isometry3d RobotModel::linkPose(const std::string& link, const std::map<s
 void ArmModel::jacobian(const std::vector<double>& q, Eigen::Isometry3d& tip,
                         Eigen::Matrix<double, 6, Eigen::Dynamic>& J) const
 {
-  const unsigned n = static_cast<unsigned>(dof());
-  if (q.size() != n)
-    throw ModelError("arm " + root_ + "->" + tip_ + ": expected " + std::to_string(n) + " joint values");
-  KDL::JntArray x(n);
-  for (unsigned j = 0; j < n; ++j)
-    x(j) = q[j];
-  KDL::Frame f;
-  KDL::ChainFkSolverPos_recursive(chain_).JntToCart(x, f);
-  tip = toEigen(f);
-  KDL::Jacobian jac(n);
-  KDL::ChainJntToJacSolver(chain_).JntToJac(x, jac);
-  J = jac.data;
+  if (q.size() != dof())
+    throw ModelError("arm " + root_ + "->" + tip_ + ": expected " + std::to_string(dof()) + " joint values");
+  kinematics(q.data(), tip, &J);
 }
 
 bool ArmModel::localIk(const std::vector<double>& seed, const Eigen::Isometry3d& target, double rot_weight,
                        std::vector<double>& q, int max_iterations, int* iterations) const
 {
-  const unsigned n = static_cast<unsigned>(dof());
+  const std::size_t n = dof();
   if (seed.size() != n)
     throw ModelError("arm " + root_ + "->" + tip_ + ": expected " + std::to_string(n) + " joint values for IK");
-  KDL::ChainFkSolverPos_recursive fk(chain_);
-  KDL::ChainJntToJacSolver jac_solver(chain_);
-  KDL::Frame goal;
-  for (int r = 0; r < 3; ++r)
-  {
-    goal.p[r] = target.translation()[r];
-    for (int c = 0; c < 3; ++c)
-      goal.M(r, c) = target.linear()(r, c);
-  }
-  KDL::JntArray x(n), trial(n);
-  for (unsigned j = 0; j < n; ++j)
-    x(j) = seed[j];
-  // Weighted error: position [m] and rotation vector [rad] x rot_weight, base frame.
-  auto error = [&](const KDL::JntArray& at, Eigen::Matrix<double, 6, 1>& e) {
-    KDL::Frame f;
-    fk.JntToCart(at, f);
-    const KDL::Twist d = KDL::diff(f, goal);
-    for (int i = 0; i < 3; ++i)
-    {
-      e[i] = d.vel[i];
-      e[3 + i] = rot_weight * d.rot[i];
-    }
+  using Jac = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  const Eigen::Matrix3d& t = target.linear();
+  const KDL::Rotation to(t(0, 0), t(0, 1), t(0, 2), t(1, 0), t(1, 1), t(1, 2), t(2, 0), t(2, 1), t(2, 2));
+  // Weighted error: position [m] and rotation vector [rad] x rot_weight, root frame;
+  // and the Jacobian, rows weighted alike (both from one walk of the chain).
+  const auto error = [&](const std::vector<double>& at, Vec6& e, Jac& J) {
+    Eigen::Isometry3d f;
+    kinematics(at.data(), f, &J);
+    e.head<3>() = target.translation() - f.translation();
+    // The turn from f to the target as KDL::diff gives it (its axis, when the turn is a
+    // half turn, is KDL's pick of the two).
+    const KDL::Rotation from(f.linear()(0, 0), f.linear()(0, 1), f.linear()(0, 2), f.linear()(1, 0), f.linear()(1, 1),
+                             f.linear()(1, 2), f.linear()(2, 0), f.linear()(2, 1), f.linear()(2, 2));
+    const KDL::Vector turn = KDL::diff(from, to);
+    e.tail<3>() = rot_weight * Eigen::Vector3d(turn.x(), turn.y(), turn.z());
+    J.bottomRows<3>() *= rot_weight;
     return e.squaredNorm();
   };
-  Eigen::Matrix<double, 6, 1> e, e_trial;
-  double err = error(x, e), lambda = 1e-2;
-  KDL::Jacobian jac(n);
-  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, n);
+  std::vector<double> x(seed), trial(n);
+  Vec6 e, e_trial;
+  Jac J(6, static_cast<Eigen::Index>(n)), J_trial(6, static_cast<Eigen::Index>(n));
+  double err = error(x, e, J), lambda = 1e-2;
   bool converged = false;
   int it = 0;
+  std::array<double, 3> last{};  // the error at the last three iterations
   for (; it < max_iterations; ++it)
   {
     if (err < 1e-14)
@@ -271,24 +395,28 @@ bool ArmModel::localIk(const std::vector<double>& seed, const Eigen::Isometry3d&
       converged = true;
       break;
     }
-    jac_solver.JntToJac(x, jac);
-    J = jac.data;
-    J.bottomRows<3>() *= rot_weight;
+    // Near a solution the error falls by orders of magnitude every few steps; one that
+    // has fallen by less than a tenth in three is crawling along a local minimum.
+    if (it >= 6 && err > 0.9 * last[it % 3])
+      break;
+    last[it % 3] = err;
     // Damped step dq = J^T (J J^T + lambda I)^-1 e; a step that does not lower the
     // error raises the damping and is taken again.
+    const Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
     bool better = false;
     while (!better && lambda < 1e8)
     {
-      const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + lambda * Eigen::Matrix<double, 6, 6>::Identity();
+      const Eigen::Matrix<double, 6, 6> A = JJt + lambda * Eigen::Matrix<double, 6, 6>::Identity();
       const Eigen::VectorXd dq = J.transpose() * A.ldlt().solve(e);
-      for (unsigned j = 0; j < n; ++j)
-        trial(j) = x(j) + dq[j];
-      const double err_trial = error(trial, e_trial);
+      for (std::size_t j = 0; j < n; ++j)
+        trial[j] = x[j] + dq[static_cast<Eigen::Index>(j)];
+      const double err_trial = error(trial, e_trial, J_trial);
       if (err_trial < err)
       {
         better = true;
-        x = trial;
+        x.swap(trial);
         e = e_trial;
+        J.swap(J_trial);
         err = err_trial;
         lambda = std::max(1e-9, 0.3 * lambda);
       }
@@ -300,9 +428,7 @@ bool ArmModel::localIk(const std::vector<double>& seed, const Eigen::Isometry3d&
   }
   if (iterations)
     *iterations = it;
-  q.resize(n);
-  for (unsigned j = 0; j < n; ++j)
-    q[j] = x(j);
+  q = std::move(x);
   return converged;
 }
 }  // namespace ssg
