@@ -267,6 +267,44 @@ TEST(ArmPlanner, MovoArmReachesOverTheTable)
   EXPECT_GE(ok, 19);
 }
 
+TEST(ArmPlanner, FreeRollIkFindsTheTurnNearTheReference)
+{
+  // A goal that the arm already meets but for a turn about the free roll axis, through
+  // a point off the tool point (an object's axis), and a caller that takes only
+  // solutions near where the arm is (as a grasp's checks may): the solve turns the goal
+  // back from where the arm is, where random seeds would seldom look.
+  ssg::CollisionWorld world;
+  const auto [r, l] = ssg_test::addMovoAtHome(world);
+  ssg::ArmPlanner planner(world, l);
+  const std::vector<double>& home = ssg_test::MOVO_LEFT_HOME;
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitY(), center(0.03, 0.0, 0.0);
+  const Eigen::Isometry3d here = world.toolPose(l, home);
+  for (const double turn : {M_PI / 2, -3 * M_PI / 4, M_PI})
+  {
+    const Eigen::Isometry3d goal =
+        here * Eigen::Translation3d(center) * Eigen::AngleAxisd(turn, axis) * Eigen::Translation3d(-center);
+    ssg::IkOptions ik;
+    ik.free_roll = true;
+    ik.roll_axis = axis;
+    ik.roll_center = center;
+    ik.restarts = 5;
+    const auto near_home = [&](const std::vector<double>& x) {
+      for (std::size_t j = 0; j < x.size(); ++j)
+        if (std::abs(x[j] - home[j]) > 0.5)
+          return false;
+      return true;
+    };
+    std::vector<double> q;
+    ASSERT_TRUE(planner.ik({goal}, home, ik, q, near_home)) << "turn " << turn;
+    double apart = 0.0;
+    for (std::size_t j = 0; j < q.size(); ++j)
+      apart = std::max(apart, std::abs(q[j] - home[j]));
+    EXPECT_LT(apart, 1e-3) << "turn " << turn;
+    // The roll turns about the centre: the centre stays where the goal puts it.
+    EXPECT_LT(((world.toolPose(l, q) * center) - (goal * center)).norm(), 1e-3) << "turn " << turn;
+  }
+}
+
 TEST(ArmPlanner, SweptMotionChecksAreSoundAndAgreeWithDenseChecks)
 {
   // Straight moves only (no time for a tree): the swept check passes a move only when a

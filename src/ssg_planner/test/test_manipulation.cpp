@@ -191,6 +191,25 @@ std::vector<std::string> ids(const ssg::World& w, const std::vector<int>& v)
     out.push_back(w.arms()[i].id);
   return out;
 }
+
+/// Every transfer leg's hand holds the box (full sizes d) across two of its side faces,
+/// its near side no further back than the palm.
+void expectBoxHeldInFrontOfThePalm(const ssg::ManipulationPlanner& planner, const ssg::TaskPlan& tp,
+                                   const std::vector<double>& d)
+{
+  for (const auto& leg : tp.legs)
+  {
+    if (leg.kind != ssg::Leg::TRANSFER)
+      continue;
+    const auto arm = static_cast<std::size_t>(leg.arm);
+    const Eigen::Vector3d approach = planner.approachAxis(arm);
+    const Eigen::Vector3d dir = leg.grasp.linear().transpose() * approach;  // in the box's frame
+    EXPECT_GT(std::max(std::abs(dir.x()), std::abs(dir.y())), 1.0 - 1e-6) << leg.purpose;
+    const double half_depth = 0.5 * (std::abs(dir.x()) * d[0] + std::abs(dir.y()) * d[1]);
+    const double ahead = leg.grasp.translation().dot(approach);  // the box's centre, ahead of the tool point
+    EXPECT_GE(ahead - half_depth, -planner.palmGap(arm) - 1e-3) << leg.purpose;
+  }
+}
 }  // namespace
 
 TEST(Manipulation, MovoHandoffOverOneHundredSeeds)
@@ -357,13 +376,18 @@ TEST(Manipulation, GroceryThroughThreeArms)
 TEST(Manipulation, MovoHandsOverATallBoxAndPlacesItBesideAnother)
 {
   // The three-table scene's cereal box (6 x 14 x 20 cm) goes from the left hand to the
-  // right and down onto table 1, 10 cm from a box standing there. Seeds 5 and 20 took it
-  // across its wide side, deep in the palm, where no receiver's wrist had room; seeds 7
-  // to 18 found places that they could not lower it onto.
+  // right and down onto table 1, 10 cm from a box standing there. Taken across its wide
+  // side with the tool point on its axis, it sat 3 cm into the palm and no receiver's
+  // wrist had room (seeds 5 and 20); seeds 7 to 18 found places that they could not
+  // lower it onto.
   const ssg::World world = load("movo_three_tables");
   ssg::ManipulationPlanner planner(world);
   const auto& task = world.scene().tasks.at(1);
   ASSERT_EQ(task.object, "cereal");
+  // The KG-3's hand body ends 3.9 cm behind the tool point (robot_facts 1c: mounted
+  // 0.16 m back, 0.121 m long).
+  for (std::size_t a = 0; a < world.arms().size(); ++a)
+    EXPECT_NEAR(planner.palmGap(a), 0.039, 0.002) << world.arms()[a].id;
   for (std::uint64_t seed = 1; seed <= 20; ++seed)
   {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -373,6 +397,40 @@ TEST(Manipulation, MovoHandsOverATallBoxAndPlacesItBesideAnother)
     ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
     EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"movo/left", "movo/right"}));
     expectSoundPlan(world, tp, task.goal);
+    expectBoxHeldInFrontOfThePalm(planner, tp, {0.06, 0.14, 0.20});
+  }
+}
+
+TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
+{
+  // The two-table handoff with a box (9 x 10 x 16 cm) for the can: deeper than the
+  // palm from its axis, whichever face is taken, so every grasp holds it off the tool's
+  // axis, its near side at the palm.
+  std::ifstream in(ssg_test::scenesDir() + "/movo_two_tables.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto swap = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  swap("shape: cylinder, dimensions: [0.035, 0.12], pose: {xyz: [0.9, 0.5, 0.80]}",
+       "shape: box, dimensions: [0.09, 0.10, 0.16], pose: {xyz: [0.9, 0.5, 0.82]}");
+  swap("goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.4, -0.5, 0.92]}");
+  ssg::WorldOptions wo;
+  wo.robots_dir = ssg_test::robotsDir();
+  wo.cache_dir = ssg_test::tempDir() + "/reach";
+  const ssg::World world = ssg::World::load(ssg_test::writeFile("movo_deep_box.yaml", text), wo);
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    expectSoundPlan(world, tp, task.goal);
+    expectBoxHeldInFrontOfThePalm(planner, tp, {0.09, 0.10, 0.16});
   }
 }
 

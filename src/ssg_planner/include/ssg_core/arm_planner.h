@@ -86,6 +86,9 @@ struct IkOptions
   /// rotation about it is free (sampled on restarts).
   bool free_roll = false;
   Eigen::Vector3d roll_axis = Eigen::Vector3d::UnitZ();
+  /// The point (tool frame) the free roll turns about: a grasp whose tool point is off
+  /// the object's axis turns about the axis, not about the tool point.
+  Eigen::Vector3d roll_center = Eigen::Vector3d::Zero();
   double position_tolerance = 1e-3;    ///< [m]
   double angle_tolerance = 1e-2;       ///< [rad]
   int restarts = 30;                   ///< random seeds within the limits (per goal)

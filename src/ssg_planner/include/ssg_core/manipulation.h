@@ -100,9 +100,7 @@ public:
   ~ManipulationPlanner();
 
   /// Plans carrying @p object to @p goal (world frame). The collision world is put back
-  /// as it was after each plan. A box that no handoff can take from the grasp found is
-  /// planned again, taken across the faces it is least deep behind (the times are those
-  /// of both).
+  /// as it was after each plan.
   TaskPlan plan(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options);
 
   /// Plans one arm's motion of a leg: World arm @p arm from @p start to @p goal, in the
@@ -124,12 +122,12 @@ public:
   /// Approach axis of World arm @p i in its tool frame.
   const Eigen::Vector3d& approachAxis(std::size_t i) const { return approach_.at(i); }
   const std::vector<double>& home(std::size_t i) const { return home_.at(i); }
+  /// How far behind World arm @p i's tool point, along its approach axis, its gripper's
+  /// palm begins [m]: an object deeper than that from its axis is held off the axis.
+  double palmGap(std::size_t i) const { return palm_gap_.at(i); }
   const World& world() const { return world_; }
 
 private:
-  /// plan() once; with @p across_faces a box is taken across a side face only.
-  TaskPlan planOnce(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options,
-                    bool across_faces);
   void build();
   /// Puts the collision world back as built: arms home, objects where the World has
   /// them, the allowed pairs as they were.
@@ -141,6 +139,7 @@ private:
   std::vector<int> collision_arm_;
   std::vector<std::vector<double>> home_;
   std::vector<Eigen::Vector3d> approach_;
+  std::vector<double> palm_gap_;
   CollisionWorld::AllowedSnapshot allowed_;
   MotionPlanner motion_;
 };

@@ -122,6 +122,33 @@ void ManipulationPlanner::build()
       collision_->setConfiguration(collision_arm_[a], home_[a]);
     }
   }
+  // Each gripper's palm: how far back from the tool point along the approach axis its
+  // own shapes begin (to 1 mm; 0.3 m when nothing is there).
+  palm_gap_.assign(world_.arms().size(), 0.3);
+  for (std::size_t a = 0; a < world_.arms().size(); ++a)
+  {
+    const int c = collision_arm_[a];
+    const auto grippers = collision_->gripperOwners(c);
+    const Eigen::Isometry3d tool = collision_->toolPose(c, home_[a]);
+    const Eigen::Vector3d back = -(tool.linear() * approach_[a]);
+    const Shape dot{Shape::SPHERE, {5e-4}};
+    const auto palmAt = [&](double d) {
+      for (const auto& hit : collision_->shapeContacts(dot, Eigen::Isometry3d(Eigen::Translation3d(tool.translation() + d * back))))
+        if (std::find(grippers.begin(), grippers.end(), hit) != grippers.end())
+          return true;
+      return false;
+    };
+    double d = 0.0;
+    while (d < 0.3 && !palmAt(d))
+      d += 0.01;
+    if (d < 0.3)
+      for (double lo = std::max(0.0, d - 0.01); d - lo > 1e-3;)
+      {
+        const double mid = 0.5 * (lo + d);
+        (palmAt(mid) ? d : lo) = mid;
+      }
+    palm_gap_[a] = std::min(d, 0.3);
+  }
   for (const auto& o : world_.graph().obstacles())
     collision_->addObstacle(o);
   for (const auto& o : s.objects)
@@ -131,24 +158,6 @@ void ManipulationPlanner::build()
 
 TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isometry3d& goal,
                                    const ManipulationOptions& opt)
-{
-  TaskPlan tp = planOnce(object, goal, opt, false);
-  // A box taken from any side may sit so deep in the palm that a receiver's wrist has no
-  // room at the handoff: then again, taken across the faces it is least deep behind.
-  const BodySpec* body = world_.scene().object(object);
-  if (tp.code != TaskCode::NO_MEET_POINT || !body || body->shape.type != Shape::BOX)
-    return tp;
-  TaskPlan again = planOnce(object, goal, opt, true);
-  again.t_sequence += tp.t_sequence;
-  again.t_meet_points += tp.t_meet_points;
-  again.t_motion += tp.t_motion;
-  again.t_ik += tp.t_ik;
-  again.t_total += tp.t_total;
-  return again;
-}
-
-TaskPlan ManipulationPlanner::planOnce(const std::string& object, const Eigen::Isometry3d& goal,
-                                       const ManipulationOptions& opt, bool across_faces)
 {
   const auto t0 = Clock::now();
   TaskPlan tp;
@@ -206,9 +215,18 @@ TaskPlan ManipulationPlanner::planOnce(const std::string& object, const Eigen::I
 
   // Grasps are side grasps: the approach axis across the object's axis (its z), the
   // tool's lateral axis along it, the tool point a quarter of the object's length from
-  // its centre, so that two grippers can hold the two ends at a handoff. A planar arm
+  // its centre, so that two grippers can hold the two ends at a handoff; on the axis, or
+  // as near it as the palm lets (a deep object stays in front of the palm). A planar arm
   // holds the object at its tool point.
   const double offset = 0.25 * length;
+  // How deep the object reaches towards the palm from its axis, approached along `dir`
+  // (object frame, across the axis).
+  auto halfDepth = [&](const Eigen::Vector3d& dir) {
+    const auto& d = body->shape.dimensions;
+    if (body->shape.type == Shape::BOX)
+      return 0.5 * (std::abs(dir.x()) * d[0] + std::abs(dir.y()) * d[1]);
+    return d.empty() ? 0.0 : d[0];  // a cylinder's or a sphere's radius
+  };
   auto planar = [&](std::size_t a) { return world_.arms()[a].chain->dof() < 6; };
   auto lateralOf = [&](std::size_t a) {
     const Eigen::Vector3d& ap = approach_[a];
@@ -217,8 +235,9 @@ TaskPlan ManipulationPlanner::planOnce(const std::string& object, const Eigen::I
       e = Eigen::Vector3d::UnitX();
     return Eigen::Vector3d((e - e.dot(ap) * ap).normalized());
   };
-  // The tool of arm a in the object frame: at height s on the axis, approaching along
-  // `dir` (object frame, across the axis), its lateral axis along sigma * z.
+  // The tool of arm a in the object frame: at height s, approaching along `dir` (object
+  // frame, across the axis), its lateral axis along sigma * z; on the axis, or as far
+  // back from it along `dir` as keeps the object's near side in front of the palm.
   auto toolInObject = [&](std::size_t a, double s, double sigma, const Eigen::Vector3d& dir) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     if (planar(a))
@@ -229,7 +248,7 @@ TaskPlan ManipulationPlanner::planOnce(const std::string& object, const Eigen::I
     const Eigen::Vector3d z = sigma * Eigen::Vector3d::UnitZ();
     object_axes << dir, z, dir.cross(z);
     t.linear() = object_axes * tool_axes.inverse();
-    t.translation() = Eigen::Vector3d(0, 0, s);
+    t.translation() = Eigen::Vector3d(0, 0, s) - std::max(0.0, halfDepth(dir) - palm_gap_[a]) * dir;
     return t;
   };
   auto ikOptions = [&](std::size_t a) {
@@ -486,25 +505,21 @@ TaskPlan ManipulationPlanner::planOnce(const std::string& object, const Eigen::I
     return up;
   };
   // The grasp's tool poses, in groups tried in turn: from any side (the roll about the
-  // object's axis free), or (a box, across_faces) across a side face, first across the
-  // faces it is least deep behind.
-  across_faces = across_faces && body->shape.type == Shape::BOX && !planar(first);
+  // object's axis free), or, a box, across a side face (the fingers close on the two
+  // faces beside it): first across the faces that leave it on the tool's axis, in front
+  // of the palm, then across the others.
+  const bool box = body->shape.type == Shape::BOX && !planar(first);
   std::vector<std::vector<Eigen::Isometry3d>> grasp_groups;
-  if (across_faces)
+  if (box)
   {
-    const auto& d = body->shape.dimensions;
-    std::vector<Eigen::Vector3d> narrow{Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX()},
-        wide{Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY()};
-    if (d[0] > d[1])
-      std::swap(narrow, wide);
-    for (const auto* faces : {&narrow, &wide})
-    {
-      std::vector<Eigen::Isometry3d> goals;
-      for (const auto& dir : *faces)
-        for (const auto& t : bothWays(start_pose, toolInObject(first, -offset, 1.0, dir)))
-          goals.push_back(t);
-      grasp_groups.push_back(goals);
-    }
+    std::vector<Eigen::Isometry3d> centred, off_axis;
+    const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY();
+    for (const Eigen::Vector3d& dir : {x, Eigen::Vector3d(-x), y, Eigen::Vector3d(-y)})
+      for (const auto& t : bothWays(start_pose, toolInObject(first, -offset, 1.0, dir)))
+        (halfDepth(dir) <= palm_gap_[first] ? centred : off_axis).push_back(t);
+    for (auto* goals : {&centred, &off_axis})
+      if (!goals->empty())
+        grasp_groups.push_back(std::move(*goals));
   }
   else
     grasp_groups.push_back(bothWays(start_pose, toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX())));
@@ -512,7 +527,9 @@ TaskPlan ManipulationPlanner::planOnce(const std::string& object, const Eigen::I
     const auto tm = Clock::now();
     const ArmPlanner p(cw, c_first);
     IkOptions ik = ikOptions(first);
-    ik.free_roll = !across_faces;
+    ik.free_roll = !box;
+    // (about the object's axis: the object's origin, in the tool frame)
+    ik.roll_center = toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX()).inverse().translation();
     const int attempts = 2 * ik.restarts;  // in all, as for the two goals of any side
     bool found = false;
     for (const auto& goals : grasp_groups)
@@ -766,7 +783,8 @@ TaskPlan ManipulationPlanner::planOnce(const std::string& object, const Eigen::I
     const ArmPlanner p(cw, cl);
     std::vector<double> q_up;
     IkOptions ik = ikOptions(last);
-    ik.then = home_[last];  // where it goes after the place
+    ik.then = home_[last];            // where it goes after the place
+    ik.roll_center = holding.translation();  // turning the object about its own axis
     allowSupports(sup, true);
     const auto tm = Clock::now();
     const bool found = p.ik(bothWays(goal, holding.inverse()), here, ik, q, [&](const std::vector<double>& q_place) {

@@ -540,6 +540,28 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
   for (const auto& c : near)
     if (take(c.second))
       return true;
+  // With a free roll, then from the same starts towards the goals turned about the roll
+  // axis by eighths of a turn: solutions near the reference that random seeds seldom find.
+  const auto rolled = [&](const Eigen::Isometry3d& in_root, double angle) {
+    return Eigen::Isometry3d(in_root * Eigen::Translation3d(o.roll_center) * Eigen::AngleAxisd(angle, o.roll_axis) *
+                             Eigen::Translation3d(-o.roll_center));
+  };
+  if (o.orientation && o.free_roll)
+  {
+    near.clear();
+    for (const auto* start : {&reference, &o.then})
+      for (std::size_t g = 0; g < in_roots.size() && !start->empty(); ++g)
+        for (int k = 1; k < 8; ++k)
+        {
+          std::vector<double> q;
+          if (solve(*start, rolled(in_roots[g], k * M_PI / 4), in_roots[g], q))
+            near.emplace_back(cost(q), std::move(q));
+        }
+    std::stable_sort(near.begin(), near.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& c : near)
+      if (take(c.second))
+        return true;
+  }
   // Then from random seeds within the limits, the goals in turn.
   std::mt19937_64 rng(o.seed);
   const int n_goals = static_cast<int>(in_roots.size());
@@ -549,9 +571,7 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
     const std::vector<double> start = model.randomConfiguration(rng);
     Eigen::Isometry3d target = in_root;
     if (o.orientation && o.free_roll)
-      target.linear() =
-          target.linear() *
-          Eigen::AngleAxisd(std::uniform_real_distribution<double>(-M_PI, M_PI)(rng), o.roll_axis).toRotationMatrix();
+      target = rolled(in_root, std::uniform_real_distribution<double>(-M_PI, M_PI)(rng));
     std::vector<double> q;
     if (solve(start, target, in_root, q) && take(q))
       return true;
