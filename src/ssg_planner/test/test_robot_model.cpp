@@ -67,8 +67,8 @@ TEST(RobotModel, KinematicsMatchKdlSolvers)
   const KDL::Vector slant = KDL::Vector(0.3, -0.5, 0.8) / KDL::Vector(0.3, -0.5, 0.8).Norm();
   chain.addSegment(KDL::Segment(KDL::Joint("a", KDL::Vector(0.1, 0.2, 0.0), slant, KDL::Joint::RotAxis),
                                 KDL::Frame(KDL::Rotation::RPY(0.1, 0.2, 0.3), KDL::Vector(0.3, 0.0, 0.1))));
-  chain.addSegment(KDL::Segment(KDL::Joint("b", KDL::Vector(0.0, 0.1, 0.0), KDL::Vector(0, 0, 1), KDL::Joint::TransAxis),
-                                KDL::Frame(KDL::Rotation::RPY(-0.4, 0.0, 0.2), KDL::Vector(0.0, 0.2, 0.2))));
+  const KDL::Joint slide("b", KDL::Vector(0.0, 0.1, 0.0), KDL::Vector(0, 0, 1), KDL::Joint::TransAxis);
+  chain.addSegment(KDL::Segment(slide, KDL::Frame(KDL::Rotation::RPY(-0.4, 0.0, 0.2), KDL::Vector(0.0, 0.2, 0.2))));
   chain.addSegment(KDL::Segment(KDL::Joint("c", KDL::Joint::None), KDL::Frame(KDL::Vector(0.05, 0.0, 0.0))));
   chain.addSegment(KDL::Segment(KDL::Joint("d", KDL::Joint::RotX), KDL::Frame(KDL::Vector(0.0, 0.0, 0.25))));
   std::vector<ssg::JointLimits> limits(3, ssg::JointLimits{-2.0, 2.0, 1.0, false});

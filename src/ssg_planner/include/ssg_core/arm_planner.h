@@ -124,7 +124,8 @@ public:
           std::vector<double>& q) const;
   /// The same for several alternative tool poses: first an attempt towards each goal
   /// from the reference (and from options.then), their solutions offered nearest first;
-  /// then attempts from random seeds, the goals in turn. Solutions that @p accept (when
+  /// with a free roll, then the same towards each goal turned by eighths of a turn; then
+  /// attempts from random seeds, the goals in turn. Solutions that @p accept (when
   /// given) turns down are passed over.
   bool ik(const std::vector<Eigen::Isometry3d>& goals, const std::vector<double>& reference,
           const IkOptions& options, std::vector<double>& q,

@@ -296,8 +296,6 @@ struct CollisionWorld::Impl
   };
   using ElementPtr = std::unique_ptr<Element>;
 
-  /// A chain segment for forward kinematics: a joint (rotation about `axis` through
-  /// `origin`, or translation along it) followed by the fixed `tip`.
   struct Arm
   {
     std::string id;

@@ -133,7 +133,8 @@ void ManipulationPlanner::build()
     const Eigen::Vector3d back = -(tool.linear() * approach_[a]);
     const Shape dot{Shape::SPHERE, {5e-4}};
     const auto palmAt = [&](double d) {
-      for (const auto& hit : collision_->shapeContacts(dot, Eigen::Isometry3d(Eigen::Translation3d(tool.translation() + d * back))))
+      const Eigen::Isometry3d at(Eigen::Translation3d(tool.translation() + d * back));
+      for (const auto& hit : collision_->shapeContacts(dot, at))
         if (std::find(grippers.begin(), grippers.end(), hit) != grippers.end())
           return true;
       return false;
@@ -789,7 +790,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     const ArmPlanner p(cw, cl);
     std::vector<double> q_up;
     IkOptions ik = ikOptions(last);
-    ik.then = home_[last];            // where it goes after the place
+    ik.then = home_[last];                   // where it goes after the place
     ik.roll_center = holding.translation();  // turning the object about its own axis
     allowSupports(sup, true);
     const auto tm = Clock::now();
