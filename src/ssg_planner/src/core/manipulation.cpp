@@ -510,6 +510,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // faces beside it): first across the faces that leave it on the tool's axis, in front
   // of the palm, then across the others.
   const bool box = body->shape.type == Shape::BOX && !planar(first);
+  const Eigen::Isometry3d side = toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX());  // any side, rolled
   std::vector<std::vector<Eigen::Isometry3d>> grasp_groups;
   if (box)
   {
@@ -523,14 +524,13 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
         grasp_groups.push_back(std::move(*goals));
   }
   else
-    grasp_groups.push_back(bothWays(start_pose, toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX())));
+    grasp_groups.push_back(bothWays(start_pose, side));
   auto solvePick = [&](std::vector<double>& q, const std::function<bool(const std::vector<double>&)>& accept) {
     const auto tm = Clock::now();
     const ArmPlanner p(cw, c_first);
     IkOptions ik = ikOptions(first);
     ik.free_roll = !box;
-    // (about the object's axis: the object's origin, in the tool frame)
-    ik.roll_center = toolInObject(first, -offset, 1.0, Eigen::Vector3d::UnitX()).inverse().translation();
+    ik.roll_center = side.inverse().translation();  // about the object's axis: its origin, in the tool frame
     const int attempts = 2 * ik.restarts;  // in all, as for the two goals of any side
     bool found = false;
     for (const auto& goals : grasp_groups)

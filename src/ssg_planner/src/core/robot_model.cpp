@@ -216,35 +216,28 @@ std::vector<Eigen::Isometry3d> ArmModel::jointFrames(const std::vector<double>& 
     throw ModelError("arm " + root_ + "->" + tip_ + ": expected " + std::to_string(dof()) + " joint values, got " +
                      std::to_string(q.size()));
   std::vector<Eigen::Isometry3d> out;
-  KDL::Frame f = KDL::Frame::Identity();
+  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
   std::size_t j = 0;
-  for (unsigned s = 0; s < chain_.getNrOfSegments(); ++s)
+  for (const Segment& seg : segments_)
   {
-    const KDL::Segment& seg = chain_.getSegment(s);
-    const bool movable = seg.getJoint().getType() != KDL::Joint::None;
-    if (movable)
-      out.push_back(toEigen(f * seg.getJoint().pose(0.0)));
-    f = f * seg.pose(movable ? q[j++] : 0.0);
+    if (seg.type != Segment::FIXED)
+      out.push_back(f * Eigen::Translation3d(seg.origin));  // the joint's frame, before it moves
+    advance(seg, seg.type == Segment::FIXED ? 0.0 : q[j++], f);
   }
-  out.push_back(toEigen(f));
+  out.push_back(f);
   return out;
 }
 
 std::vector<Eigen::Vector3d> ArmModel::jointAxes(const std::vector<double>& q) const
 {
   std::vector<Eigen::Vector3d> out;
-  KDL::Frame f = KDL::Frame::Identity();
+  Eigen::Isometry3d f = Eigen::Isometry3d::Identity();
   std::size_t j = 0;
-  for (unsigned s = 0; s < chain_.getNrOfSegments(); ++s)
+  for (const Segment& seg : segments_)
   {
-    const KDL::Segment& seg = chain_.getSegment(s);
-    const bool movable = seg.getJoint().getType() != KDL::Joint::None;
-    if (movable)
-    {
-      const KDL::Vector a = f.M * seg.getJoint().JointAxis();
-      out.emplace_back(Eigen::Vector3d(a.x(), a.y(), a.z()).normalized());
-    }
-    f = f * seg.pose(movable ? q[j++] : 0.0);
+    if (seg.type != Segment::FIXED)
+      out.push_back(f.linear() * seg.axis);  // unit: the constructor normalised it
+    advance(seg, seg.type == Segment::FIXED ? 0.0 : q[j++], f);
   }
   return out;
 }

@@ -526,41 +526,41 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
     }
     return ++found >= o.solutions;
   };
-  // First from the reference (and from `then`) towards each goal, the solutions offered
-  // to `accept` the cheapest first.
-  std::vector<std::pair<double, std::vector<double>>> near;
-  for (const auto* start : {&reference, &o.then})
-    for (std::size_t g = 0; g < in_roots.size() && !start->empty(); ++g)
-    {
-      std::vector<double> q;
-      if (solve(*start, in_roots[g], in_roots[g], q))
-        near.emplace_back(cost(q), std::move(q));
-    }
-  std::stable_sort(near.begin(), near.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  for (const auto& c : near)
-    if (take(c.second))
-      return true;
-  // With a free roll, then from the same starts towards the goals turned about the roll
-  // axis by eighths of a turn: solutions near the reference that random seeds seldom find.
+  // A free roll turns the goal about the roll axis, through the roll centre.
   const auto rolled = [&](const Eigen::Isometry3d& in_root, double angle) {
     return Eigen::Isometry3d(in_root * Eigen::Translation3d(o.roll_center) * Eigen::AngleAxisd(angle, o.roll_axis) *
                              Eigen::Translation3d(-o.roll_center));
   };
-  if (o.orientation && o.free_roll)
-  {
-    near.clear();
+  // From the reference (and from `then`) towards each goal, turned by each of `turns`
+  // (0: as it is), the solutions offered to `accept` the cheapest first; true when one
+  // is taken.
+  const auto fromStarts = [&](const std::vector<double>& turns) {
+    std::vector<std::pair<double, std::vector<double>>> near;
     for (const auto* start : {&reference, &o.then})
       for (std::size_t g = 0; g < in_roots.size() && !start->empty(); ++g)
-        for (int k = 1; k < 8; ++k)
+        for (const double turn : turns)
         {
           std::vector<double> q;
-          if (solve(*start, rolled(in_roots[g], k * M_PI / 4), in_roots[g], q))
+          if (solve(*start, turn == 0.0 ? in_roots[g] : rolled(in_roots[g], turn), in_roots[g], q))
             near.emplace_back(cost(q), std::move(q));
         }
     std::stable_sort(near.begin(), near.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& c : near)
       if (take(c.second))
         return true;
+    return false;
+  };
+  if (fromStarts({0.0}))
+    return true;
+  // With a free roll, then the goals turned by eighths of a turn: solutions near the
+  // reference that random seeds seldom find.
+  if (o.orientation && o.free_roll)
+  {
+    std::vector<double> eighths;
+    for (int k = 1; k < 8; ++k)
+      eighths.push_back(k * M_PI / 4);
+    if (fromStarts(eighths))
+      return true;
   }
   // Then from random seeds within the limits, the goals in turn.
   std::mt19937_64 rng(o.seed);
