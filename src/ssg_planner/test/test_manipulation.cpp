@@ -496,6 +496,32 @@ TEST(Manipulation, BadInputHasItsOwnCode)
   EXPECT_EQ(tp.code, ssg::TaskCode::DISCONNECTED) << tp.message;
 }
 
+TEST(Manipulation, AnArmThatStartsInCollisionIsNamedBeforeAnyHandoff)
+{
+  // The two-table handoff with a box where the receiver's (movo/right's) upper arm is:
+  // the task fails at once, naming the arm and what it touches, not after looking for
+  // handoffs that it could never move to.
+  std::ifstream in(ssg_test::scenesDir() + "/movo_two_tables.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bodies = "bodies:\n";
+  const auto at = text.find(bodies);
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + bodies.size(),
+              "  - {name: blocker, shape: box, dimensions: [0.2, 0.2, 0.2], pose: {xyz: [0.15, 0.27, 1.2]}}\n");
+  ssg::WorldOptions wo;
+  wo.robots_dir = ssg_test::robotsDir();
+  wo.cache_dir = ssg_test::tempDir() + "/reach";
+  const ssg::World world = ssg::World::load(ssg_test::writeFile("movo_blocked_receiver.yaml", text), wo);
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  const ssg::TaskPlan tp = planner.plan(task.object, task.goal, ssg::ManipulationOptions());
+  EXPECT_EQ(tp.code, ssg::TaskCode::START_IN_COLLISION) << tp.message;
+  EXPECT_EQ(tp.message.rfind("movo/right starts in collision: ", 0), 0u) << tp.message;
+  EXPECT_NE(tp.message.find("obstacle/blocker"), std::string::npos) << tp.message;
+  EXPECT_TRUE(tp.meet_points.empty());
+  EXPECT_TRUE(tp.legs.empty());
+}
+
 TEST(Manipulation, SpaceTimeCheckFindsArmsThatMeetOnlyWhenBothMove)
 {
   // Two neighbours of the six-arm ring, 0.5 m apart, their 0.3 m links side by side at

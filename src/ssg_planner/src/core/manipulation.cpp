@@ -480,6 +480,24 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     return ok;
   };
 
+  // Every arm of the sequence starts clear of everything but the object (its gripper
+  // may touch that): one that starts in collision (with an obstacle that has appeared,
+  // say) can move nowhere, and no handoff needs to be looked for.
+  for (const int n : tp.sequence)
+  {
+    const std::size_t a = static_cast<std::size_t>(n);
+    const int c = collision_arm_[a];
+    allowGripper(a, true);
+    const bool hit = cw.inCollision(c, cw.configuration(c));
+    const std::vector<std::pair<std::string, std::string>> contacts =
+        hit ? cw.contacts(c, cw.configuration(c)) : std::vector<std::pair<std::string, std::string>>();
+    allowGripper(a, false);
+    if (hit)
+      return finish(TaskCode::START_IN_COLLISION,
+                    world_.arms()[a].id + " starts in collision" +
+                        (contacts.empty() ? std::string() : ": " + contacts[0].first + " with " + contacts[0].second));
+  }
+
   // Stage 2: the primitive tasks (Algorithm 2, lines 6-7).
   const std::size_t first = static_cast<std::size_t>(tp.sequence.front());
   std::vector<double> q;
