@@ -434,6 +434,40 @@ TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
   }
 }
 
+TEST(Manipulation, PalmSearchFindsAThinPalm)
+{
+  // The FANUC with its 5 cm palm made a 2 mm plate whose face is 7.3 cm behind the
+  // tool point: between the centimetres of a walk by fixed steps, which went on past it.
+  std::ifstream in(ssg_test::robotsDir() + "/lrmate200ic.urdf.xacro");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string palm = "<origin xyz=\"0 0 0.025\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.04 0.09 0.05\"/>";
+  const auto at = text.find(palm);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, palm.size(), "<origin xyz=\"0 0 0.046\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.04 0.09 0.002\"/>");
+  const std::string robots = ssg_test::tempDir() + "/thin_palm_robots";
+  std::filesystem::create_directories(robots);
+  std::filesystem::copy_file(ssg_test::robotsDir() + "/common.xacro", robots + "/common.xacro",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::ofstream(robots + "/lrmate200ic.urdf.xacro") << text;
+  const std::string scene = R"(name: thin_palm
+frame: world
+robots:
+  - name: fanuc
+    model: lrmate200ic
+    base_pose: {xyz: [0, 0, 0]}
+    arms:
+      - {name: arm, root: base_link, tip: tool_link, approach: [0, 0, 1], home: [0.0, 0.0, 0.0, 0.0, -1.0, 0.0]}
+objects:
+  - {name: puck, shape: cylinder, dimensions: [0.02, 0.05], pose: {xyz: [0.5, 0.0, 0.1]}}
+)";
+  ssg::WorldOptions wo;
+  wo.robots_dir = robots;
+  wo.cache_dir = ssg_test::tempDir() + "/reach";
+  const ssg::World world = ssg::World::load(ssg_test::writeFile("thin_palm.yaml", scene), wo);
+  const ssg::ManipulationPlanner planner(world);
+  EXPECT_NEAR(planner.palmGap(0), 0.12 - 0.047, 1.5e-3);
+}
+
 TEST(Manipulation, FencedRowHandsThroughTheWindows)
 {
   ssg::WorldOptions wo;

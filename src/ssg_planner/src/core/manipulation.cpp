@@ -123,7 +123,9 @@ void ManipulationPlanner::build()
     }
   }
   // Each gripper's palm: how far back from the tool point along the approach axis its
-  // own shapes begin (to 1 mm; 0.3 m when nothing is there).
+  // own shapes begin (to 1 mm; 0.3 m when nothing is there). The walk back steps by the
+  // point's clearance from everything (the robots only, as yet), at least 1 mm: it
+  // cannot step over a palm however thin.
   palm_gap_.assign(world_.arms().size(), 0.3);
   for (std::size_t a = 0; a < world_.arms().size(); ++a)
   {
@@ -139,11 +141,14 @@ void ManipulationPlanner::build()
           return true;
       return false;
     };
-    double d = 0.0;
+    double d = 0.0, last = 0.0;
     while (d < 0.3 && !palmAt(d))
-      d += 0.01;
+    {
+      last = d;
+      d += std::max(1e-3, collision_->pointClearance(tool.translation() + d * back, 0.01));
+    }
     if (d < 0.3)
-      for (double lo = std::max(0.0, d - 0.01); d - lo > 1e-3;)
+      for (double lo = last; d - lo > 1e-3;)
       {
         const double mid = 0.5 * (lo + d);
         (palmAt(mid) ? d : lo) = mid;
