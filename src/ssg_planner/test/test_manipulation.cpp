@@ -22,6 +22,24 @@ ssg::World load(const std::string& name)
   return ssg::World::load(ssg_test::scenesDir() + "/" + name + ".yaml", o);
 }
 
+/// The text of the file at @p path.
+std::string readText(const std::string& path)
+{
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// A scene given as @p text, written to the test's folder as @p name, its robot models
+/// from @p robots_dir.
+ssg::World loadText(const std::string& name, const std::string& text,
+                    const std::string& robots_dir = ssg_test::robotsDir())
+{
+  ssg::WorldOptions o;
+  o.robots_dir = robots_dir;
+  o.cache_dir = ssg_test::tempDir() + "/reach";
+  return ssg::World::load(ssg_test::writeFile(name, text), o);
+}
+
 /// Replays @p tp in a fresh collision world of the scene (with @p voxels, those in place
 /// of its obstacles) and checks it.
 void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eigen::Isometry3d& goal,
@@ -406,8 +424,7 @@ TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
   // The two-table handoff with a box (9 x 10 x 16 cm) for the can: deeper than the
   // palm from its axis, whichever face is taken, so every grasp holds it off the tool's
   // axis, its near side at the palm.
-  std::ifstream in(ssg_test::scenesDir() + "/movo_two_tables.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = readText(ssg_test::scenesDir() + "/movo_two_tables.yaml");
   const auto swap = [&](const std::string& from, const std::string& to) {
     const auto at = text.find(from);
     ASSERT_NE(at, std::string::npos) << from;
@@ -416,10 +433,7 @@ TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
   swap("shape: cylinder, dimensions: [0.035, 0.12], pose: {xyz: [0.9, 0.5, 0.80]}",
        "shape: box, dimensions: [0.09, 0.10, 0.16], pose: {xyz: [0.9, 0.5, 0.82]}");
   swap("goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.4, -0.5, 0.92]}");
-  ssg::WorldOptions wo;
-  wo.robots_dir = ssg_test::robotsDir();
-  wo.cache_dir = ssg_test::tempDir() + "/reach";
-  const ssg::World world = ssg::World::load(ssg_test::writeFile("movo_deep_box.yaml", text), wo);
+  const ssg::World world = loadText("movo_deep_box.yaml", text);
   ssg::ManipulationPlanner planner(world);
   const auto& task = world.scene().tasks.at(0);
   for (std::uint64_t seed = 1; seed <= 10; ++seed)
@@ -438,12 +452,12 @@ TEST(Manipulation, PalmSearchFindsAThinPalm)
 {
   // The FANUC with its 5 cm palm made a 2 mm plate whose face is 7.3 cm behind the
   // tool point: between the centimetres of a walk by fixed steps, which went on past it.
-  std::ifstream in(ssg_test::robotsDir() + "/lrmate200ic.urdf.xacro");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = readText(ssg_test::robotsDir() + "/lrmate200ic.urdf.xacro");
   const std::string palm = "<origin xyz=\"0 0 0.025\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.04 0.09 0.05\"/>";
   const auto at = text.find(palm);
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, palm.size(), "<origin xyz=\"0 0 0.046\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.04 0.09 0.002\"/>");
+  text.replace(at, palm.size(),
+               "<origin xyz=\"0 0 0.046\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.04 0.09 0.002\"/>");
   const std::string robots = ssg_test::tempDir() + "/thin_palm_robots";
   std::filesystem::create_directories(robots);
   std::filesystem::copy_file(ssg_test::robotsDir() + "/common.xacro", robots + "/common.xacro",
@@ -460,20 +474,14 @@ robots:
 objects:
   - {name: puck, shape: cylinder, dimensions: [0.02, 0.05], pose: {xyz: [0.5, 0.0, 0.1]}}
 )";
-  ssg::WorldOptions wo;
-  wo.robots_dir = robots;
-  wo.cache_dir = ssg_test::tempDir() + "/reach";
-  const ssg::World world = ssg::World::load(ssg_test::writeFile("thin_palm.yaml", scene), wo);
+  const ssg::World world = loadText("thin_palm.yaml", scene, robots);
   const ssg::ManipulationPlanner planner(world);
   EXPECT_NEAR(planner.palmGap(0), 0.12 - 0.047, 1.5e-3);
 }
 
 TEST(Manipulation, FencedRowHandsThroughTheWindows)
 {
-  ssg::WorldOptions wo;
-  wo.robots_dir = ssg_test::robotsDir();
-  wo.cache_dir = ssg_test::tempDir() + "/reach";
-  const ssg::World world = ssg::World::load(ssg_test::writeFile("fenced_row_3.yaml", ssg_bench::fencedRowScene(3)), wo);
+  const ssg::World world = loadText("fenced_row_3.yaml", ssg_bench::fencedRowScene(3));
   ssg::ManipulationPlanner planner(world);
   const auto& task = world.scene().tasks.at(0);
   for (std::uint64_t seed = 1; seed <= 5; ++seed)
@@ -535,17 +543,13 @@ TEST(Manipulation, AnArmThatStartsInCollisionIsNamedBeforeAnyHandoff)
   // The two-table handoff with a box where the receiver's (movo/right's) upper arm is:
   // the task fails at once, naming the arm and what it touches, not after looking for
   // handoffs that it could never move to.
-  std::ifstream in(ssg_test::scenesDir() + "/movo_two_tables.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = readText(ssg_test::scenesDir() + "/movo_two_tables.yaml");
   const std::string bodies = "bodies:\n";
   const auto at = text.find(bodies);
   ASSERT_NE(at, std::string::npos);
   text.insert(at + bodies.size(),
               "  - {name: blocker, shape: box, dimensions: [0.2, 0.2, 0.2], pose: {xyz: [0.15, 0.27, 1.2]}}\n");
-  ssg::WorldOptions wo;
-  wo.robots_dir = ssg_test::robotsDir();
-  wo.cache_dir = ssg_test::tempDir() + "/reach";
-  const ssg::World world = ssg::World::load(ssg_test::writeFile("movo_blocked_receiver.yaml", text), wo);
+  const ssg::World world = loadText("movo_blocked_receiver.yaml", text);
   ssg::ManipulationPlanner planner(world);
   const auto& task = world.scene().tasks.at(0);
   const ssg::TaskPlan tp = planner.plan(task.object, task.goal, ssg::ManipulationOptions());
@@ -562,18 +566,12 @@ TEST(Manipulation, SpaceTimeCheckFindsArmsThatMeetOnlyWhenBothMove)
   // home, each swinging on its own (the other at home). Both swung towards each other,
   // they overlap by 0.1 m; r3 swinging away instead, they never touch. (The ring with a
   // second puck, out of the way.)
-  std::ifstream in(ssg_test::scenesDir() + "/planar_6arm.yaml");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = readText(ssg_test::scenesDir() + "/planar_6arm.yaml");
   const std::string objects = "objects:\n";
   ASSERT_NE(text.find(objects), std::string::npos);
   text.insert(text.find(objects) + objects.size(),
               "  - {name: puck2, shape: cylinder, dimensions: [0.03, 0.04], pose: {xyz: [0.0, -1.5, 0.0]}}\n");
-  const std::string file = ssg_test::tempDir() + "/planar_6arm_two_pucks.yaml";
-  std::ofstream(file) << text;
-  ssg::WorldOptions wo;
-  wo.cache_dir = ssg_test::tempDir() + "/reach";
-  wo.robots_dir = ssg_test::robotsDir();
-  const ssg::World world = ssg::World::load(file, wo);
+  const ssg::World world = loadText("planar_6arm_two_pucks.yaml", text);
   ssg::ManipulationPlanner planner(world);
   ssg::CollisionWorld& cw = planner.collisionWorld();
   auto swing = [&](std::size_t arm, double to) {
