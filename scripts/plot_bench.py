@@ -22,7 +22,7 @@ def main(csv_path, png_path):
     if not families:
         print(f"plot_bench: no rows of arms in {csv_path}", file=sys.stderr)
         return 1
-    fig, axes = plt.subplots(1, len(families), figsize=(6 * len(families), 4), squeeze=False)
+    fig, axes = plt.subplots(1, len(families), figsize=(6 * len(families), 4.5), squeeze=False)
     for ax, (_, label, rows) in zip(axes[0], families):
         for planner, style in PLANNERS:
             pts = sorted((int(r["arms"]), float(r["median_ms"]), float(r["success"]))
@@ -35,10 +35,10 @@ def main(csv_path, png_path):
                     ax.annotate(f"{ok:.0%}", (n, t), textcoords="offset points", xytext=(4, 4), fontsize=8)
         ax.set_yscale("log")
         ax.set_xlabel(label)
-        ax.set_ylabel("median planning time [ms] (success % where < 100)")
+        ax.set_ylabel("median planning time [ms]")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend()
-    fig.suptitle("Handoff planning along a row of arms")
+    fig.suptitle("Handoff planning along a row of arms (a point's label: its success rate, where below 100 %)")
     fig.tight_layout()
     fig.savefig(png_path, dpi=100)
     print(f"wrote {png_path}")
