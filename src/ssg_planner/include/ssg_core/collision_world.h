@@ -125,6 +125,9 @@ public:
   bool inCollision() const;
   /// Colliding owner pairs of arm @p arm at @p q, for messages and tests.
   std::vector<std::pair<std::string, std::string>> contacts(int arm, const std::vector<double>& q) const;
+  /// For a message that arm @p arm at @p q is in collision: ": <owner> with <owner>", its
+  /// first colliding pair, or empty when contacts() names none.
+  std::string contactNote(int arm, const std::vector<double>& q) const;
   /// Least distance from arm @p arm at @p q (links and held object) to everything it may
   /// not touch [m], exact; 0 when in contact; @p cap when it is at least that.
   double clearance(int arm, const std::vector<double>& q,

@@ -1390,6 +1390,12 @@ std::vector<std::pair<std::string, std::string>> CollisionWorld::contacts(int a,
   return out;
 }
 
+std::string CollisionWorld::contactNote(int a, const std::vector<double>& q) const
+{
+  const auto c = contacts(a, q);
+  return c.empty() ? std::string() : ": " + c[0].first + " with " + c[0].second;
+}
+
 double CollisionWorld::clearance(int a, const std::vector<double>& q, double cap) const
 {
   Impl& w = *impl_;

@@ -492,15 +492,13 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   {
     const std::size_t a = static_cast<std::size_t>(n);
     const int c = collision_arm_[a];
+    const std::vector<double>& q_now = cw.configuration(c);
     allowGripper(a, true);
-    const bool hit = cw.inCollision(c, cw.configuration(c));
-    const std::vector<std::pair<std::string, std::string>> contacts =
-        hit ? cw.contacts(c, cw.configuration(c)) : std::vector<std::pair<std::string, std::string>>();
+    const bool hit = cw.inCollision(c, q_now);
+    const std::string note = hit ? cw.contactNote(c, q_now) : std::string();
     allowGripper(a, false);
     if (hit)
-      return finish(TaskCode::START_IN_COLLISION,
-                    world_.arms()[a].id + " starts in collision" +
-                        (contacts.empty() ? std::string() : ": " + contacts[0].first + " with " + contacts[0].second));
+      return finish(TaskCode::START_IN_COLLISION, world_.arms()[a].id + " starts in collision" + note);
   }
 
   // Stage 2: the primitive tasks (Algorithm 2, lines 6-7).

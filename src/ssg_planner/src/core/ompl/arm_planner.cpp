@@ -398,17 +398,9 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
   if (!model.withinLimits(goal, 1e-6))
     return done(PlanCode::INVALID_INPUT, "the goal " + vec(goal) + " is outside the joint limits");
   if (world_.inCollision(arm_, start))
-  {
-    const auto c = world_.contacts(arm_, start);
-    return done(PlanCode::START_IN_COLLISION,
-                "the start is in collision" + (c.empty() ? std::string() : ": " + c[0].first + " with " + c[0].second));
-  }
+    return done(PlanCode::START_IN_COLLISION, "the start is in collision" + world_.contactNote(arm_, start));
   if (world_.inCollision(arm_, goal))
-  {
-    const auto c = world_.contacts(arm_, goal);
-    return done(PlanCode::GOAL_IN_COLLISION,
-                "the goal is in collision" + (c.empty() ? std::string() : ": " + c[0].first + " with " + c[0].second));
-  }
+    return done(PlanCode::GOAL_IN_COLLISION, "the goal is in collision" + world_.contactNote(arm_, goal));
 
   const Certificate cert = certificate();
   if (!solveJointSpace(model.limits(), [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); },
