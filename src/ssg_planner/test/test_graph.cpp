@@ -6,19 +6,11 @@
 #include <random>
 
 #include "ssg_core/graph.h"
+#include "test_helpers.h"
 
 namespace
 {
-ssg::ArmDescription arm(const std::string& id, const Eigen::Vector3d& p, double r)
-{
-  ssg::ArmDescription a;
-  a.id = id;
-  a.robot = id;
-  a.arm = "arm";
-  a.base_pose.translation() = p;
-  a.sphere.radius = r;
-  return a;
-}
+using ssg_test::arm;
 
 ssg::Obstacle box(const std::string& id, const Eigen::Vector3d& p, double s = 0.1)
 {

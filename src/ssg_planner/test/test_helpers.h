@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by the core tests: temporary files and the project's folders.
+// Helpers shared by the core tests: temporary files, the project's folders, robot models, graph arms.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ssg_core/collision_world.h"
+#include "ssg_core/graph.h"
 #include "ssg_core/robot_model.h"
 
 namespace ssg_test
@@ -55,6 +56,18 @@ inline std::shared_ptr<const ssg::RobotModel> robotModel(const std::string& name
                                                          const std::map<std::string, std::string>& args = {})
 {
   return std::make_shared<ssg::RobotModel>(ssg::expandXacro(robotsDir() + "/" + name + ".urdf.xacro", args));
+}
+
+/// A graph arm of its own robot: base at @p p, reach sphere of radius @p r [m].
+inline ssg::ArmDescription arm(const std::string& id, const Eigen::Vector3d& p, double r)
+{
+  ssg::ArmDescription a;
+  a.id = id;
+  a.robot = id;
+  a.arm = "arm";
+  a.base_pose.translation() = p;
+  a.sphere.radius = r;
+  return a;
 }
 
 /// The thesis's movo_homed configurations of the MOVO's arms [rad].

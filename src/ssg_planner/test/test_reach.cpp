@@ -53,7 +53,9 @@ TEST(ReachSphere, InnerRadiusBoundsTheToolFromBelow)
       nearest = std::min(nearest, d);
     }
     if (s.inner > 0.0)
+    {
       EXPECT_LT(nearest, s.inner + 1e-3);
+    }
   }
   // A spatial arm's chain folds onto itself: no inner bound.
   EXPECT_NEAR(ssg::reachSphere(arm("movo", "left_base_link", "left_ee_link")).inner, 0.0, 1e-9);

@@ -11,16 +11,7 @@
 
 namespace
 {
-ssg::ArmDescription arm(const std::string& id, const Eigen::Vector3d& p, double r)
-{
-  ssg::ArmDescription a;
-  a.id = id;
-  a.robot = id;
-  a.arm = "arm";
-  a.base_pose.translation() = p;
-  a.sphere.radius = r;
-  return a;
-}
+using ssg_test::arm;
 
 ssg::World loadScene(const std::string& name)
 {
