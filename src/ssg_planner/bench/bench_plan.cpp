@@ -18,7 +18,8 @@
 // leg) and how long the plan takes to run.
 // --voxels RES: each scene with obstacles again with them as the voxels of an octree
 // (RES m), as perception gives them (SSG and the certified baseline).
-// For tuning: --no-baseline (SSG only, rows too), --cap M and --range RAD (PlanOptions::clearance_cap, range).
+// For tuning: --no-baseline (SSG only, rows too), --cap M and --range RAD (PlanOptions::clearance_cap, range),
+// --rrtstar (every motion by RRT*, which runs for the whole time limit where it searches).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -60,6 +61,7 @@ struct Stats
 struct Tuning
 {
   double clearance_cap = 0.0, range = 0.0;
+  bool rrt_star = false;
 } tuning;
 
 /// With @p voxels > 0, the scene's obstacles as voxels of that size.
@@ -82,6 +84,8 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
       o.motion.clearance_cap = tuning.clearance_cap;
     if (tuning.range > 0.0)
       o.motion.range = tuning.range;
+    if (tuning.rrt_star)
+      o.motion.planner = ssg::PlanOptions::RRT_STAR;
     const auto t0 = std::chrono::steady_clock::now();
     const auto tp = planner.plan(task.object, task.goal, o);
     st.total.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -246,6 +250,8 @@ int benchMain(int argc, char** argv)
       tuning.clearance_cap = std::stod(argv[++i]);
     else if (a == "--range" && i + 1 < argc)
       tuning.range = std::stod(argv[++i]);
+    else if (a == "--rrtstar")
+      tuning.rrt_star = true;
     else if (a == "--voxels" && i + 1 < argc)
       voxels = std::stod(argv[++i]);
     else if (a == "--csv" && i + 1 < argc)
@@ -261,8 +267,8 @@ int benchMain(int argc, char** argv)
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
   if (csv)
     std::fprintf(csv, "scene,task,planner,arms,runs,success,median_ms,p95_ms\n");
-  std::printf("Time limit %.1f s per motion; times are end to end per task (sequence, meet points, every leg).\n\n",
-              time_limit);
+  std::printf("Time limit %.1f s per motion%s; times are end to end per task (sequence, meet points, every leg).\n\n",
+              time_limit, tuning.rrt_star ? ", every motion by RRT*" : "");
   std::printf("| scene | task | planner | seeds | success | median [ms] | p95 [ms] | meet points median [ms] | motion "
               "median [ms] |\n");
   std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|\n");

@@ -419,6 +419,28 @@ TEST(Manipulation, MovoHandsOverATallBoxAndPlacesItBesideAnother)
   }
 }
 
+TEST(Manipulation, RrtStarReachesTheCerealInItsClutter)
+{
+  // The cereal's pick ends 2.6 cm clear of the clutter, from home 7.2 cm clear. RRT*
+  // grown from home found it within 5 s on 2 of 10 seeds (not 1 or 2); grown from the
+  // pick end, on 10 of 10 within 0.5 s.
+  const ssg::World world = load("movo_three_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(1);
+  ASSERT_EQ(task.object, "cereal");
+  for (std::uint64_t seed = 1; seed <= 2; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    o.motion.planner = ssg::PlanOptions::RRT_STAR;
+    o.motion.time_limit = 1.0;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    expectSoundPlan(world, tp, task.goal);
+  }
+}
+
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
 {
   // The two-table handoff with a box (9 x 10 x 16 cm) for the can: deeper than the

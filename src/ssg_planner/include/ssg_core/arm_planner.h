@@ -31,7 +31,9 @@ struct PlanOptions
   enum Planner
   {
     RRT_CONNECT,  ///< the default
-    RRT_STAR      ///< the thesis's planner; runs for the whole time limit
+    /// The thesis's planner; runs for the whole time limit, its tree grown from the end
+    /// of the move with less clearance (the path turned round when that is the goal)
+    RRT_STAR
   };
   Planner planner = RRT_CONNECT;
   double time_limit = 1.0;           ///< [s]

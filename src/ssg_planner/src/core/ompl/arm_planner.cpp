@@ -260,8 +260,8 @@ private:
 };
 
 /// Plans from @p start to @p goal in the joint space bounded by @p limits: a straight line
-/// when it is free (only that with @p straight_only), else RRTConnect (or RRT*) within
-/// the time left, then shortcutting.
+/// when it is free (only that with @p straight_only), else RRTConnect (or RRT*, grown
+/// from the end with less clearance) within the time left, then shortcutting.
 /// States are checked with @p valid; motions with @p certificate (see
 /// SweptMotionValidator), or every `resolution` rad when the options say so.
 /// @return false when no path was found in time.
@@ -317,7 +317,6 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     s[j] = start[j];
     g[j] = goal[j];
   }
-  pdef->setStartAndGoalStates(s, g);
   if (!o.swept_checks && si->checkMotion(s.get(), g.get()))
   {
     path_out = {start, goal};
@@ -325,6 +324,15 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
   }
   if (straight_only)
     return false;
+  // RRT* grows one tree. From open space it seldom finds its way into a tight spot (only
+  // the samples near the goal lead there), while a tree rooted in the tight spot grows
+  // out of it. So it grows from the end with less clearance, and the path is turned
+  // round (its length, which RRT* shortens, is the same either way). On the cereal pick
+  // of movo_three_tables, goal 2.6 cm clear, start 7.2 cm: 2 of 10 seeds planned within
+  // 5 s from the start, 10 of 10 within 0.5 s from the goal.
+  const bool from_goal = o.planner == PlanOptions::RRT_STAR && certificate.exact &&
+                         certificate.exact(goal, o.clearance_cap) < certificate.exact(start, o.clearance_cap);
+  pdef->setStartAndGoalStates(from_goal ? g : s, from_goal ? s : g);
   ob::PlannerPtr planner;
   if (o.planner == PlanOptions::RRT_STAR)
     planner = std::make_shared<Seeded<og::RRTstar>>(si, seed);
@@ -345,6 +353,8 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     const double* v = path->getState(static_cast<unsigned>(k))->as<ob::RealVectorStateSpace::StateType>()->values;
     path_out.emplace_back(v, v + n);
   }
+  if (from_goal)
+    std::reverse(path_out.begin(), path_out.end());
   return true;
 }
 
