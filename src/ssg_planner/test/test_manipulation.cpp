@@ -202,6 +202,25 @@ void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eig
   EXPECT_EQ(meet, tp.meet_points.size());
 }
 
+/// Plans task @p task of @p world with every motion by RRT* (@p time_limit s each), seeds
+/// 1 and 2, and checks each plan.
+void expectRrtStarPlans(const ssg::World& world, std::size_t task, double time_limit)
+{
+  ssg::ManipulationPlanner planner(world);
+  const auto& t = world.scene().tasks.at(task);
+  for (std::uint64_t seed = 1; seed <= 2; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    o.motion.planner = ssg::PlanOptions::RRT_STAR;
+    o.motion.time_limit = time_limit;
+    const ssg::TaskPlan tp = planner.plan(t.object, t.goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    expectSoundPlan(world, tp, t.goal);
+  }
+}
+
 std::vector<std::string> ids(const ssg::World& w, const std::vector<int>& v)
 {
   std::vector<std::string> out;
@@ -425,20 +444,8 @@ TEST(Manipulation, RrtStarReachesTheCerealInItsClutter)
   // grown from home found it within 5 s on 2 of 10 seeds (not 1 or 2); grown from the
   // pick end, on 10 of 10 within 0.5 s.
   const ssg::World world = load("movo_three_tables");
-  ssg::ManipulationPlanner planner(world);
-  const auto& task = world.scene().tasks.at(1);
-  ASSERT_EQ(task.object, "cereal");
-  for (std::uint64_t seed = 1; seed <= 2; ++seed)
-  {
-    SCOPED_TRACE("seed " + std::to_string(seed));
-    ssg::ManipulationOptions o;
-    o.motion.seed = seed;
-    o.motion.planner = ssg::PlanOptions::RRT_STAR;
-    o.motion.time_limit = 1.0;
-    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
-    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
-    expectSoundPlan(world, tp, task.goal);
-  }
+  ASSERT_EQ(world.scene().tasks.at(1).object, "cereal");
+  expectRrtStarPlans(world, 1, 1.0);
 }
 
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
@@ -529,6 +536,15 @@ TEST(Manipulation, FencedRowHandsThroughTheWindows)
       if (!centralized)
         expectSoundPlan(world, tp, task.goal);
     }
+}
+
+TEST(Manipulation, RrtStarGrowsFromTheOtherEndWhenTheTightOneFails)
+{
+  // The last arm of a fenced row takes the can from its window to the goal table. Its
+  // tree grown only from the less clear end, at the table, found no path within 0.5 s
+  // for seed 2 (1 of 5 planned) nor within 2 s for seed 1 (0 of 5); grown from the other
+  // end after half the time, 5 of 5 within 0.5 s.
+  expectRrtStarPlans(loadText("fenced_row_3.yaml", ssg_bench::fencedRowScene(3)), 0, 0.5);
 }
 
 TEST(Manipulation, BadInputHasItsOwnCode)

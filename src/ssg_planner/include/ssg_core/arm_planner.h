@@ -32,7 +32,8 @@ struct PlanOptions
   {
     RRT_CONNECT,  ///< the default
     /// The thesis's planner; runs for the whole time limit, its tree grown from the end
-    /// of the move with less clearance (the path turned round when that is the goal)
+    /// of the move with less clearance, or from the other end when it has no path by
+    /// half the time (the path turned round when it grew from the goal)
     RRT_STAR
   };
   Planner planner = RRT_CONNECT;

@@ -261,7 +261,7 @@ private:
 
 /// Plans from @p start to @p goal in the joint space bounded by @p limits: a straight line
 /// when it is free (only that with @p straight_only), else RRTConnect (or RRT*, grown
-/// from the end with less clearance) within the time left, then shortcutting.
+/// from the end with less clearance first) within the time left, then shortcutting.
 /// States are checked with @p valid; motions with @p certificate (see
 /// SweptMotionValidator), or every `resolution` rad when the options say so.
 /// @return false when no path was found in time.
@@ -310,7 +310,6 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     si->setMotionValidator(std::make_shared<SweptMotionValidator>(si, certificate, o.resolution, o.clearance_cap));
   si->setup();
 
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> s(space), g(space);
   for (std::size_t j = 0; j < n; ++j)
   {
@@ -326,24 +325,41 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     return false;
   // RRT* grows one tree. From open space it seldom finds its way into a tight spot (only
   // the samples near the goal lead there), while a tree rooted in the tight spot grows
-  // out of it. So it grows from the end with less clearance, and the path is turned
-  // round (its length, which RRT* shortens, is the same either way). On the cereal pick
-  // of movo_three_tables, goal 2.6 cm clear, start 7.2 cm: 2 of 10 seeds planned within
-  // 5 s from the start, 10 of 10 within 0.5 s from the goal.
-  const bool from_goal = o.planner == PlanOptions::RRT_STAR && certificate.exact &&
-                         certificate.exact(goal, o.clearance_cap) < certificate.exact(start, o.clearance_cap);
-  pdef->setStartAndGoalStates(from_goal ? g : s, from_goal ? s : g);
-  ob::PlannerPtr planner;
-  if (o.planner == PlanOptions::RRT_STAR)
-    planner = std::make_shared<Seeded<og::RRTstar>>(si, seed);
-  else
-    planner = std::make_shared<Seeded<og::RRTConnect>>(si, seed);
-  planner->setProblemDefinition(pdef);
-  if (o.range > 0.0)
-    planner->params().setParam("range", std::to_string(o.range));
-  planner->setup();
-  const double left = o.time_limit - std::chrono::duration<double>(Clock::now() - t0).count();
-  if (planner->solve(ob::timedPlannerTerminationCondition(std::max(0.0, left))) != ob::PlannerStatus::EXACT_SOLUTION)
+  // out of it. So it grows first from the end with less clearance, and when it has no
+  // path by half the time, from the other end for the rest (its path, turned round when
+  // it grew from the goal, is as long either way: the cost RRT* lowers). See the README
+  // for what this measured.
+  const bool star = o.planner == PlanOptions::RRT_STAR;
+  bool from_goal = star && certificate.exact &&
+                   certificate.exact(goal, o.clearance_cap) < certificate.exact(start, o.clearance_cap);
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  const double now = elapsed(), half = now + 0.5 * std::max(0.0, o.time_limit - now);
+  bool solved = false;
+  ob::ProblemDefinitionPtr pdef;
+  for (int attempt = 0; attempt < (star ? 2 : 1) && !solved; ++attempt)
+  {
+    if (attempt == 1)
+      from_goal = !from_goal;
+    pdef = std::make_shared<ob::ProblemDefinition>(si);
+    pdef->setStartAndGoalStates(from_goal ? g : s, from_goal ? s : g);
+    ob::PlannerPtr planner;
+    if (star)
+      planner = std::make_shared<Seeded<og::RRTstar>>(si, seed);
+    else
+      planner = std::make_shared<Seeded<og::RRTConnect>>(si, seed);
+    planner->setProblemDefinition(pdef);
+    if (o.range > 0.0)
+      planner->params().setParam("range", std::to_string(o.range));
+    planner->setup();
+    // (RRT*'s first try gives up at half time only when it has no path by then.)
+    const bool first_of_two = star && attempt == 0;
+    const ob::PlannerTerminationCondition ptc([&] {
+      const double t = elapsed();
+      return t >= o.time_limit || (first_of_two && t >= half && !pdef->hasExactSolution());
+    });
+    solved = planner->solve(ptc) == ob::PlannerStatus::EXACT_SOLUTION;
+  }
+  if (!solved)
     return false;
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
   if (o.simplify)
