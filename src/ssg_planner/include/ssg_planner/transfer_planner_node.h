@@ -3,6 +3,8 @@
 /// The integration node: an actionlib server that plans transfers (arm sequence, meet
 /// points, every arm's motion) on the latest D-SSG. Goals that arrive together are
 /// queued and planned one at a time; every goal ends with a status and a result code.
+/// Goals and cancels are answered while a plan runs; a graph or obstacles that arrive
+/// meanwhile (the latest of each) are applied before the next plan.
 ///
 /// Parameters (private): scene (required), robots_dir; remote_arm_planners (false): plan
 /// each leg's motion on the arm's planner node (service <arm_planners_ns><arm>/plan_arm_motion,
@@ -46,21 +48,27 @@ private:
   void onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg);
   void onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg);
   void work();
+  /// Applies the graph and obstacles that came since the last plan (either may be null).
+  void applyPending(const ssg_msgs::SharedSpaceGraph::ConstPtr& graph,
+                    const ssg_msgs::ObstacleArray::ConstPtr& obstacles);
   void plan(GoalHandle gh);
   /// A leg's motion planned by World arm @p arm's planner node.
   PlanResult planRemotely(std::size_t arm, const std::vector<double>& start, const std::vector<double>& goal,
                           const PlanOptions& options);
 
   ros::NodeHandle nh_, pnh_;
+  // The world and its planner are the worker thread's alone (after construction).
   std::optional<World> world_;
   std::unique_ptr<ManipulationPlanner> planner_;  // rebuilt when the world changed
   std::uint64_t graph_version_ = 0;
-  std::mutex world_mutex_;
   bool remote_ = false;
   std::string arm_planners_ns_ = "/";
   std::map<std::size_t, ros::ServiceClient> arm_clients_;
 
+  // Goals, and the latest graph and obstacles not yet applied, under queue_mutex_.
   std::deque<GoalHandle> queue_;
+  ssg_msgs::SharedSpaceGraph::ConstPtr pending_graph_;
+  ssg_msgs::ObstacleArray::ConstPtr pending_obstacles_;
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
   bool stopping_ = false;

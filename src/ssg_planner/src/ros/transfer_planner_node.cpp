@@ -69,52 +69,82 @@ void TransferPlannerNode::onCancel(GoalHandle gh)
   // A goal being planned runs to its end; it is never dropped.
 }
 
+// Graphs and obstacles are kept (the latest of each) for the worker, which applies them
+// between plans: a callback never waits for a plan, so goals and cancels are answered
+// while one runs.
 void TransferPlannerNode::onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg)
 {
-  std::lock_guard<std::mutex> lock(world_mutex_);
-  std::string warnings;
-  if (applyGraph(*world_, *msg, warnings))
-    planner_.reset();
-  if (!warnings.empty())
-    ROS_WARN_THROTTLE(10.0, "transfer_planner: %s", warnings.c_str());
-  graph_version_ = msg->version;
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    pending_graph_ = msg;
+  }
+  queue_cv_.notify_one();
 }
 
 void TransferPlannerNode::onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg)
 {
-  std::lock_guard<std::mutex> lock(world_mutex_);
-  std::string error;
-  if (!applyObstacles(*world_, *msg, error))
   {
-    ROS_WARN("transfer_planner: ignoring an obstacle message: %s", error.c_str());
-    return;
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    pending_obstacles_ = msg;
   }
-  planner_.reset();
+  queue_cv_.notify_one();
+}
+
+void TransferPlannerNode::applyPending(const ssg_msgs::SharedSpaceGraph::ConstPtr& graph,
+                                       const ssg_msgs::ObstacleArray::ConstPtr& obstacles)
+{
+  if (graph)
+  {
+    std::string warnings;
+    if (applyGraph(*world_, *graph, warnings))
+      planner_.reset();
+    if (!warnings.empty())
+      ROS_WARN_THROTTLE(10.0, "transfer_planner: %s", warnings.c_str());
+    graph_version_ = graph->version;
+  }
+  if (obstacles)
+  {
+    std::string error;
+    if (applyObstacles(*world_, *obstacles, error))
+      planner_.reset();
+    else
+      ROS_WARN("transfer_planner: ignoring an obstacle message: %s", error.c_str());
+  }
 }
 
 void TransferPlannerNode::work()
 {
   for (;;)
   {
-    GoalHandle gh;
+    std::optional<GoalHandle> gh;
+    ssg_msgs::SharedSpaceGraph::ConstPtr graph;
+    ssg_msgs::ObstacleArray::ConstPtr obstacles;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
-      queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty() || pending_graph_ || pending_obstacles_; });
       if (stopping_)
         return;
-      gh = queue_.front();
-      queue_.pop_front();
+      graph.swap(pending_graph_);
+      obstacles.swap(pending_obstacles_);
+      if (!queue_.empty())
+      {
+        gh = queue_.front();
+        queue_.pop_front();
+      }
     }
+    applyPending(graph, obstacles);
+    if (!gh)
+      continue;
     try
     {
-      plan(gh);
+      plan(*gh);
     }
     catch (const std::exception& e)
     {
       ssg_msgs::PlanTransferResult r;
       r.result.val = ssg_msgs::ResultCode::FAILURE;
       r.message = std::string("unexpected failure: ") + e.what();
-      gh.setAborted(r, r.message);
+      gh->setAborted(r, r.message);
     }
   }
 }
@@ -145,7 +175,6 @@ void TransferPlannerNode::plan(GoalHandle gh)
   o.motion.time_limit = goal->time_limit > 0.0 ? goal->time_limit : 5.0;
   o.motion.seed = goal->seed ? goal->seed : 1;
 
-  std::lock_guard<std::mutex> lock(world_mutex_);
   if (!planner_)
   {
     planner_ = std::make_unique<ManipulationPlanner>(*world_);
