@@ -12,8 +12,10 @@
 // (the discrete baseline is left out there: it takes minutes).
 // Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX] [--fenced-rows MAX]
 //                   [--chain-seeds N] [--robots-dir DIR] [--csv OUT.csv] [--legs] [--discrete]
-//                   [--voxels RES]
+//                   [--voxels RES] [--fenced-time-limits T1,T2,...]
 //                   SCENE.yaml...
+// --fenced-time-limits: the fenced rows again at each of these time limits per motion
+// (success when planning time is short, as for replanning), each in its own table.
 // --legs: after each scene task, where the SSG planner's time goes (IK, meet points, each
 // leg) and how long the plan takes to run.
 // --voxels RES: each scene with obstacles again with them as the voxels of an octree
@@ -27,6 +29,7 @@
 #include <fstream>
 #include <functional>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -119,7 +122,7 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
 }
 
 void row(const std::string& scene, const std::string& task, const char* planner, const Stats& st, std::FILE* csv,
-         int arms)
+         int arms, double time_limit)
 {
   std::printf("| %s | %s | %s | %d | %.0f %% | %.2f | %.2f | %.2f | %.2f |\n", scene.c_str(), task.c_str(), planner,
               st.runs, 100.0 * st.ok / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95),
@@ -129,8 +132,18 @@ void row(const std::string& scene, const std::string& task, const char* planner,
                  st.first_failure.c_str());
   std::fflush(stdout);
   if (csv)
-    std::fprintf(csv, "%s,%s,%s,%d,%d,%.4f,%.4f,%.4f\n", scene.c_str(), task.c_str(), planner, arms, st.runs,
-                 static_cast<double>(st.ok) / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95));
+    std::fprintf(csv, "%s,%s,%s,%d,%g,%d,%.4f,%.4f,%.4f\n", scene.c_str(), task.c_str(), planner, arms, time_limit,
+                 st.runs, static_cast<double>(st.ok) / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95));
+}
+
+/// The heading of a table of rows at @p time_limit per motion.
+void header(double time_limit)
+{
+  std::printf("Time limit %.1f s per motion%s; times are end to end per task (sequence, meet points, every leg).\n\n",
+              time_limit, tuning.rrt_star ? ", every motion by RRT*" : "");
+  std::printf("| scene | task | planner | seeds | success | median [ms] | p95 [ms] | meet points median [ms] | motion "
+              "median [ms] |\n");
+  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|\n");
 }
 
 /// Microseconds per state check of the first arm of @p world at random configurations
@@ -192,13 +205,13 @@ void rows(const std::string& family, const std::function<std::string(int)>& scen
     wo.robots_dir = robots_dir;
     const ssg::World world = ssg::World::load(file.string(), wo);
     const auto& task = world.scene().tasks.at(0);
-    row(world.scene().name, task.name, "ssg", run(world, task, seeds, time_limit, false), csv, n);
+    row(world.scene().name, task.name, "ssg", run(world, task, seeds, time_limit, false), csv, n, time_limit);
     if (!baseline)
       continue;
-    row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, n);
+    row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, n, time_limit);
     if (discrete)
       row(world.scene().name, task.name, "centralized-discrete", run(world, task, seeds, time_limit, true, true),
-          csv, n);
+          csv, n, time_limit);
   }
 }
 }  // namespace
@@ -223,6 +236,7 @@ int benchMain(int argc, char** argv)
   int seeds = 50, chains = 0, fenced_rows = 0, chain_seeds = 10;
   bool legs = false, baseline = true, discrete = false;
   double time_limit = 5.0, voxels = 0.0;
+  std::vector<double> fenced_time_limits;
   std::string robots_dir, csv_path;
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i)
@@ -254,6 +268,12 @@ int benchMain(int argc, char** argv)
       tuning.rrt_star = true;
     else if (a == "--voxels" && i + 1 < argc)
       voxels = std::stod(argv[++i]);
+    else if (a == "--fenced-time-limits" && i + 1 < argc)
+    {
+      std::stringstream list(argv[++i]);
+      for (std::string t; std::getline(list, t, ',');)
+        fenced_time_limits.push_back(std::stod(t));
+    }
     else if (a == "--csv" && i + 1 < argc)
       csv_path = argv[++i];
     else if (a.rfind("--", 0) == 0)
@@ -266,12 +286,8 @@ int benchMain(int argc, char** argv)
     stateChecks(ssg::World::load(scenes.front()), ssg::PlanOptions().clearance_cap);
   std::FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "w");
   if (csv)
-    std::fprintf(csv, "scene,task,planner,arms,runs,success,median_ms,p95_ms\n");
-  std::printf("Time limit %.1f s per motion%s; times are end to end per task (sequence, meet points, every leg).\n\n",
-              time_limit, tuning.rrt_star ? ", every motion by RRT*" : "");
-  std::printf("| scene | task | planner | seeds | success | median [ms] | p95 [ms] | meet points median [ms] | motion "
-              "median [ms] |\n");
-  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|\n");
+    std::fprintf(csv, "scene,task,planner,arms,time_limit_s,runs,success,median_ms,p95_ms\n");
+  header(time_limit);
   for (const auto& file : scenes)
   {
     const ssg::World world = ssg::World::load(file);
@@ -279,13 +295,14 @@ int benchMain(int argc, char** argv)
     {
       const int arms = static_cast<int>(world.arms().size());
       const Stats st = run(world, task, seeds, time_limit, false);
-      row(world.scene().name, task.name, "ssg", st, csv, arms);
+      row(world.scene().name, task.name, "ssg", st, csv, arms, time_limit);
       if (baseline)
       {
-        row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, arms);
+        row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, arms,
+            time_limit);
         if (discrete)
           row(world.scene().name, task.name, "centralized-discrete",
-              run(world, task, seeds, time_limit, true, true), csv, arms);
+              run(world, task, seeds, time_limit, true, true), csv, arms, time_limit);
       }
       if (legs)
         breakdown(world.scene().name, task.name, st);
@@ -294,9 +311,10 @@ int benchMain(int argc, char** argv)
         char name[128];
         std::snprintf(name, sizeof name, "%s (voxels %.0f mm)", world.scene().name.c_str(), 1e3 * voxels);
         const Stats vs = run(world, task, seeds, time_limit, false, false, voxels);
-        row(name, task.name, "ssg", vs, csv, arms);
+        row(name, task.name, "ssg", vs, csv, arms, time_limit);
         if (baseline)
-          row(name, task.name, "centralized", run(world, task, seeds, time_limit, true, false, voxels), csv, arms);
+          row(name, task.name, "centralized", run(world, task, seeds, time_limit, true, false, voxels), csv, arms,
+              time_limit);
         if (legs)
           breakdown(name, task.name, vs);
       }
@@ -305,6 +323,12 @@ int benchMain(int argc, char** argv)
   rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, robots_dir, csv);
   rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, robots_dir,
        csv);
+  for (double t : fenced_time_limits)
+  {
+    std::printf("\n");
+    header(t);
+    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, robots_dir, csv);
+  }
   if (csv)
     std::fclose(csv);
   return 0;
