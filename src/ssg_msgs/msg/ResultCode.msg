@@ -14,5 +14,6 @@ int32 GOAL_IN_COLLISION = -11   # the goal state collides
 int32 NO_IK_SOLUTION = -12      # no joint configuration reaches the requested pose
 int32 TIMED_OUT = -13           # the planner ran out of time
 int32 NO_MEET_POINT = -14       # no feasible meet point for a pair of successive arms
+int32 CANCELED = -15            # the request was canceled while it was planned
 
 int32 val

@@ -448,6 +448,30 @@ TEST(Manipulation, RrtStarReachesTheCerealInItsClutter)
   expectRrtStarPlans(world, 1, 1.0);
 }
 
+TEST(Manipulation, ACanceledPlanStopsInItsSearchWithItsOwnCode)
+{
+  // The cereal with every motion by RRT* at 60 s each: RRT* would search its pick for all
+  // of the 60 s. Canceled once polled 100 times, the plan stops in that search.
+  const ssg::World world = load("movo_three_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto& t = world.scene().tasks.at(1);
+  ssg::ManipulationOptions o;
+  o.motion.planner = ssg::PlanOptions::RRT_STAR;
+  o.motion.time_limit = 60.0;
+  int polls = 0;
+  o.motion.canceled = [&polls] { return ++polls > 100; };
+  const ssg::TaskPlan tp = planner.plan(t.object, t.goal, o);
+  EXPECT_EQ(tp.code, ssg::TaskCode::CANCELED) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+  EXPECT_NE(tp.message.find("canceled"), std::string::npos) << tp.message;
+  EXPECT_LT(tp.t_total, 30e3);
+  // The planner is as it was: the next plan, not canceled, succeeds.
+  o.motion.canceled = {};
+  o.motion.time_limit = 0.5;
+  const ssg::TaskPlan next = planner.plan(t.object, t.goal, o);
+  ASSERT_TRUE(next.ok()) << ssg::taskCodeName(next.code) << ": " << next.message;
+  expectSoundPlan(world, next, t.goal);
+}
+
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
 {
   // The two-table handoff with a box (9 x 10 x 16 cm) for the can: deeper than the

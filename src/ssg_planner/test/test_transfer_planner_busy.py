@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rostest: while the transfer planner plans a long transfer, graphs and obstacles that
 arrive do not hold up the action server: a goal sent meanwhile is queued and can be
-canceled before the long plan ends, and the next goal is planned on the latest graph."""
+canceled before the long plan ends; the long plan, canceled, stops with its own code;
+and the next goal is planned on the latest graph."""
 import copy
 import unittest
 
@@ -13,8 +14,8 @@ from ssg_msgs.msg import ObstacleArray, PlanTransferAction, ResultCode, SharedSp
 from transfer_goals import transfer_goal
 
 # The scene's cereal task, every motion by RRT*: RRT* runs for its whole time limit on the
-# leg that must search (the pick in the cereal's clutter), so the plan takes over 4 s.
-LONG = transfer_goal("cereal", (0.32, -0.6, 0.94), planner="rrtstar", seed=1, time_limit=4.0)
+# leg that must search (the pick in the cereal's clutter), so the plan takes over 30 s.
+LONG = transfer_goal("cereal", (0.32, -0.6, 0.94), planner="rrtstar", seed=1, time_limit=30.0)
 SHORT = transfer_goal("pringles", (0.4, -0.5, 0.90), seed=1, time_limit=5.0)
 
 
@@ -74,11 +75,15 @@ class TestBusyTransferPlanner(unittest.TestCase):
         queued.cancel_goal()
         self.assertTrue(queued.wait_for_result(rospy.Duration(60)), "the canceled goal never ended")
         self.assertEqual(queued.get_state(), GoalStatus.PREEMPTED, queued.get_goal_status_text())
+        self.assertEqual(queued.get_result().result.val, ResultCode.CANCELED, queued.get_result().message)
         self.assertEqual(long_client.get_state(), GoalStatus.ACTIVE,
                          "the cancel was answered only after the long plan ended")
 
-        self.assertTrue(long_client.wait_for_result(rospy.Duration(90)), "the long goal never ended")
-        self.assertEqual(long_client.get_state(), GoalStatus.SUCCEEDED, long_client.get_goal_status_text())
+        # The long goal, canceled, stops in its search.
+        long_client.cancel_goal()
+        self.assertTrue(long_client.wait_for_result(rospy.Duration(20)), "the canceled long goal did not stop")
+        self.assertEqual(long_client.get_state(), GoalStatus.PREEMPTED, long_client.get_goal_status_text())
+        self.assertEqual(long_client.get_result().result.val, ResultCode.CANCELED, long_client.get_result().message)
 
         # The next goal is planned on the graph that came during the long plan.
         last = self.client()

@@ -58,6 +58,9 @@ struct PlanOptions
   double range = 1.5;                ///< the planner's longest tree edge [rad]; 0: OMPL's default
   double acceleration = 1.0;         ///< joint acceleration limit [rad/s^2]
   double sample_period = 0.05;       ///< time between trajectory points [s]
+  /// When set, polled while the planner searches (and by ManipulationPlanner between
+  /// legs): true stops the search, and the result is PlanCode::CANCELED.
+  std::function<bool()> canceled;
 };
 
 enum class PlanCode
@@ -67,7 +70,8 @@ enum class PlanCode
   START_IN_COLLISION,
   GOAL_IN_COLLISION,
   NO_IK_SOLUTION,
-  TIMED_OUT
+  TIMED_OUT,
+  CANCELED              ///< PlanOptions::canceled said so
 };
 const char* planCodeName(PlanCode c);
 

@@ -30,7 +30,8 @@ enum class TaskCode
   GOAL_IN_COLLISION,
   NO_IK_SOLUTION,
   TIMED_OUT,
-  NO_MEET_POINT
+  NO_MEET_POINT,
+  CANCELED        ///< ManipulationOptions::motion.canceled said so
 };
 const char* taskCodeName(TaskCode c);
 /// The task code of a motion planning code (they share their names).

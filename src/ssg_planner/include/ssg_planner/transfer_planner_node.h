@@ -4,7 +4,10 @@
 /// points, every arm's motion) on the latest D-SSG. Goals that arrive together are
 /// queued and planned one at a time; every goal ends with a status and a result code.
 /// Goals and cancels are answered while a plan runs; a graph or obstacles that arrive
-/// meanwhile (the latest of each) are applied before the next plan.
+/// meanwhile (the latest of each) are applied before the next plan. A canceled goal
+/// ends at once when queued; while planned, at the planner's next check (within its
+/// search, or before its next leg: a leg on a remote arm planner runs to its end), with
+/// code CANCELED.
 ///
 /// Parameters (private): scene (required), robots_dir; remote_arm_planners (false): plan
 /// each leg's motion on the arm's planner node (service <arm_planners_ns><arm>/plan_arm_motion,
@@ -19,6 +22,7 @@
 #include <ssg_msgs/PlanTransferAction.h>
 #include <ssg_msgs/SharedSpaceGraph.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <map>
@@ -69,6 +73,8 @@ private:
   std::deque<GoalHandle> queue_;
   ssg_msgs::SharedSpaceGraph::ConstPtr pending_graph_;
   ssg_msgs::ObstacleArray::ConstPtr pending_obstacles_;
+  std::optional<GoalHandle> active_;  // the goal being planned
+  std::atomic<bool> cancel_active_{false};
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
   bool stopping_ = false;

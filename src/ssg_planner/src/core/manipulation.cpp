@@ -42,6 +42,7 @@ TaskCode taskCode(PlanCode c)
     case PlanCode::GOAL_IN_COLLISION: return TaskCode::GOAL_IN_COLLISION;
     case PlanCode::NO_IK_SOLUTION: return TaskCode::NO_IK_SOLUTION;
     case PlanCode::TIMED_OUT: return TaskCode::TIMED_OUT;
+    case PlanCode::CANCELED: return TaskCode::CANCELED;
   }
   return TaskCode::INVALID_INPUT;
 }
@@ -61,6 +62,7 @@ const char* taskCodeName(TaskCode c)
     case TaskCode::NO_IK_SOLUTION: return "NO_IK_SOLUTION";
     case TaskCode::TIMED_OUT: return "TIMED_OUT";
     case TaskCode::NO_MEET_POINT: return "NO_MEET_POINT";
+    case TaskCode::CANCELED: return "CANCELED";
   }
   return "?";
 }
@@ -170,7 +172,16 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   tp.object = object;
   tp.t_graph = world_.graphBuildMs();  // the D-SSG the plan uses, built at load and kept up to date
   double t_meet = 0.0, t_motion = 0.0, t_ik = 0.0;
+  const auto canceled = [&] { return opt.motion.canceled && opt.motion.canceled(); };
   auto finish = [&](TaskCode code, std::string message) {
+    // A plan stopped by a cancel fails where it was (a leg, or the handoffs it then
+    // tried): that is the cancel's doing.
+    if (code != TaskCode::SUCCESS && canceled())
+    {
+      code = TaskCode::CANCELED;
+      if (message.find("canceled") == std::string::npos)
+        message = "canceled: " + message;
+    }
     tp.t_meet_points = t_meet;
     tp.t_motion = t_motion;
     tp.t_ik = t_ik;
@@ -300,6 +311,13 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // With @p straight_known, the one arm's straight move is already known to be free in
   // the world as it is (checked as ArmPlanner::plan checks it): it is only timed.
   auto moveAll = [&](std::vector<Motion>& motions, PlanResult& r, bool straight_known = false) {
+    if (canceled())
+    {
+      r = PlanResult();
+      r.code = PlanCode::CANCELED;
+      r.message = "canceled";
+      return false;
+    }
     const auto tm = Clock::now();
     PlanOptions o = opt.motion;
     o.seed = opt.motion.seed * 31 + tp.legs.size();

@@ -280,6 +280,7 @@ int resultCode(TaskCode c)
     case TaskCode::NO_IK_SOLUTION: return R::NO_IK_SOLUTION;
     case TaskCode::TIMED_OUT: return R::TIMED_OUT;
     case TaskCode::NO_MEET_POINT: return R::NO_MEET_POINT;
+    case TaskCode::CANCELED: return R::CANCELED;
   }
   return R::FAILURE;
 }
@@ -372,6 +373,7 @@ PlanResult fromPlanArmMotion(const ssg_msgs::PlanArmMotion::Response& res)
     case R::GOAL_IN_COLLISION: r.code = PlanCode::GOAL_IN_COLLISION; break;
     case R::NO_IK_SOLUTION: r.code = PlanCode::NO_IK_SOLUTION; break;
     case R::TIMED_OUT: r.code = PlanCode::TIMED_OUT; break;
+    case R::CANCELED: r.code = PlanCode::CANCELED; break;
     default: r.code = PlanCode::INVALID_INPUT; break;
   }
   r.message = res.message;

@@ -56,17 +56,23 @@ void TransferPlannerNode::onGoal(GoalHandle gh)
 void TransferPlannerNode::onCancel(GoalHandle gh)
 {
   std::lock_guard<std::mutex> lock(queue_mutex_);
+  // The goal being planned stops at the planner's next check (its search, or its next
+  // leg) and ends canceled, code CANCELED.
+  if (active_ && *active_ == gh)
+  {
+    cancel_active_ = true;
+    return;
+  }
   for (auto it = queue_.begin(); it != queue_.end(); ++it)
     if (*it == gh)
     {
       ssg_msgs::PlanTransferResult r;
-      r.result.val = ssg_msgs::ResultCode::FAILURE;
+      r.result.val = ssg_msgs::ResultCode::CANCELED;
       r.message = "canceled before planning";
       it->setCanceled(r, r.message);
       queue_.erase(it);
       return;
     }
-  // A goal being planned runs to its end; it is never dropped.
 }
 
 // Graphs and obstacles are kept (the latest of each) for the worker, which applies them
@@ -130,6 +136,8 @@ void TransferPlannerNode::work()
       {
         gh = queue_.front();
         queue_.pop_front();
+        active_ = gh;
+        cancel_active_ = false;
       }
     }
     applyPending(graph, obstacles);
@@ -146,6 +154,8 @@ void TransferPlannerNode::work()
       r.message = std::string("unexpected failure: ") + e.what();
       gh->setAborted(r, r.message);
     }
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    active_.reset();
   }
 }
 
@@ -174,6 +184,7 @@ void TransferPlannerNode::plan(GoalHandle gh)
     return reject(ssg_msgs::ResultCode::INVALID_INPUT, "time_limit must be finite and not negative");
   o.motion.time_limit = goal->time_limit > 0.0 ? goal->time_limit : 5.0;
   o.motion.seed = goal->seed ? goal->seed : 1;
+  o.motion.canceled = [this] { return cancel_active_.load(); };
 
   if (!planner_)
   {
@@ -193,6 +204,8 @@ void TransferPlannerNode::plan(GoalHandle gh)
     r.plan = toMsg(*world_, tp);
     gh.setSucceeded(r, r.message);
   }
+  else if (tp.code == TaskCode::CANCELED)
+    gh.setCanceled(r, r.message);
   else
     gh.setAborted(r, r.message);
 }

@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <random>
+#include <utility>
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -355,7 +356,8 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     const bool first_of_two = star && attempt == 0;
     const ob::PlannerTerminationCondition ptc([&] {
       const double t = elapsed();
-      return t >= o.time_limit || (first_of_two && t >= half && !pdef->hasExactSolution());
+      return t >= o.time_limit || (first_of_two && t >= half && !pdef->hasExactSolution()) ||
+             (o.canceled && o.canceled());
     });
     solved = planner->solve(ptc) == ob::PlannerStatus::EXACT_SOLUTION;
   }
@@ -379,6 +381,14 @@ struct QuietOmpl
   QuietOmpl() { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); }
 };
 const QuietOmpl quiet_ompl;
+
+/// Why a search for a @p what found none: its cancel, or its time limit.
+std::pair<PlanCode, std::string> searchFailure(const PlanOptions& o, const std::string& what)
+{
+  if (o.canceled && o.canceled())
+    return {PlanCode::CANCELED, "canceled"};
+  return {PlanCode::TIMED_OUT, "no " + what + " within " + std::to_string(o.time_limit) + " s"};
+}
 }  // namespace
 
 const char* planCodeName(PlanCode c)
@@ -391,6 +401,7 @@ const char* planCodeName(PlanCode c)
     case PlanCode::GOAL_IN_COLLISION: return "GOAL_IN_COLLISION";
     case PlanCode::NO_IK_SOLUTION: return "NO_IK_SOLUTION";
     case PlanCode::TIMED_OUT: return "TIMED_OUT";
+    case PlanCode::CANCELED: return "CANCELED";
   }
   return "?";
 }
@@ -431,7 +442,10 @@ PlanResult ArmPlanner::plan(const std::vector<double>& start, const std::vector<
   const Certificate cert = certificate();
   if (!solveJointSpace(model.limits(), [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); },
                        cert, start, goal, o, t0, r.path))
-    return done(PlanCode::TIMED_OUT, "no path within " + std::to_string(o.time_limit) + " s");
+  {
+    const auto [code, why] = searchFailure(o, "path");
+    return done(code, why);
+  }
   r.trajectory = timed(r.path, o, cert);
   return done(PlanCode::SUCCESS, "planned " + std::to_string(r.path.size()) + " waypoints");
 }
@@ -467,7 +481,8 @@ bool ArmPlanner::ik(const Eigen::Isometry3d& goal, const std::vector<double>& re
 }
 
 bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vector<double>& reference,
-                    const IkOptions& o, std::vector<double>& out, const std::function<bool(const std::vector<double>&)>& accept) const
+                    const IkOptions& o, std::vector<double>& out,
+                    const std::function<bool(const std::vector<double>&)>& accept) const
 {
   const ArmModel& model = world_.armModel(arm_);
   const std::size_t n = model.dof();
@@ -921,7 +936,10 @@ PlanResult CompositePlanner::plan(const std::vector<double>& start, const std::v
   };
   if (!solveJointSpace(limits, [this](const std::vector<double>& x) { return valid(x); }, cert, start, goal, o, t0,
                        r.path))
-    return done(PlanCode::TIMED_OUT, "no composite path within " + std::to_string(o.time_limit) + " s");
+  {
+    const auto [code, why] = searchFailure(o, "composite path");
+    return done(code, why);
+  }
   std::vector<std::string> names;
   for (int a : arms_)
     names.insert(names.end(), world_.armModel(a).jointNames().begin(), world_.armModel(a).jointNames().end());
