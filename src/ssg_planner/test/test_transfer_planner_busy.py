@@ -2,21 +2,35 @@
 """rostest: while the transfer planner plans a long transfer, graphs and obstacles that
 arrive do not hold up the action server: a goal sent meanwhile is queued and can be
 canceled before the long plan ends; the long plan, canceled, stops with its own code;
-and the next goal is planned on the latest graph."""
+and the next goal is planned on the latest graph and obstacles (a malformed obstacle
+message after them notwithstanding)."""
 import copy
+import math
 import unittest
 
 import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from ssg_msgs.msg import ObstacleArray, PlanTransferAction, ResultCode, SharedSpaceGraph
+from shape_msgs.msg import SolidPrimitive
+from ssg_msgs.msg import Obstacle, ObstacleArray, PlanTransferAction, ResultCode, SharedSpaceGraph
 from transfer_goals import transfer_goal
 
 # The scene's cereal task, every motion by RRT*: RRT* runs for its whole time limit on the
 # leg that must search (the pick in the cereal's clutter), so the plan takes over 30 s.
 LONG = transfer_goal("cereal", (0.32, -0.6, 0.94), planner="rrtstar", seed=1, time_limit=30.0)
-SHORT = transfer_goal("pringles", (0.4, -0.5, 0.90), seed=1, time_limit=5.0)
+PRINGLES_GOAL = (0.4, -0.5, 0.90)
+SHORT = transfer_goal("pringles", PRINGLES_GOAL, seed=1, time_limit=5.0)
+
+
+def box(name, xyz, size):
+    o = Obstacle()
+    o.id = name
+    o.shape.type = SolidPrimitive.BOX
+    o.shape.dimensions = [size] * 3
+    o.pose.position.x, o.pose.position.y, o.pose.position.z = xyz
+    o.pose.orientation.w = 1.0
+    return o
 
 
 class TestBusyTransferPlanner(unittest.TestCase):
@@ -32,37 +46,42 @@ class TestBusyTransferPlanner(unittest.TestCase):
     def wait_until_accepted(self, client, what):
         # (By the goal's status, which the server publishes again and again: a client can
         # miss the feedback and the transition of a goal accepted as soon as it is sent.)
-        deadline = rospy.Time.now() + rospy.Duration(60)
-        while client.get_state() == GoalStatus.PENDING and rospy.Time.now() < deadline:
+        self.wait_for(lambda: client.get_state() != GoalStatus.PENDING, what + " was never accepted")
+
+    def wait_for(self, condition, what):
+        deadline = rospy.Time.now() + rospy.Duration(30)
+        while not condition() and rospy.Time.now() < deadline:
             rospy.sleep(0.02)
-        self.assertNotEqual(client.get_state(), GoalStatus.PENDING, what + " was never accepted")
+        self.assertTrue(condition(), what)
 
     def publisher(self, topic, cls, listeners):
         pub = rospy.Publisher(topic, cls, queue_size=1)
-        deadline = rospy.Time.now() + rospy.Duration(30)
-        while pub.get_num_connections() < listeners and rospy.Time.now() < deadline:
-            rospy.sleep(0.05)
-        self.assertGreaterEqual(pub.get_num_connections(), listeners, "too few listen on " + topic)
+        self.wait_for(lambda: pub.get_num_connections() >= listeners, "too few listen on " + topic)
         return pub
 
     def test_goals_are_served_while_a_long_plan_runs(self):
-        graph = rospy.wait_for_message("graph", SharedSpaceGraph, rospy.Duration(60))
+        versions = []
+        rospy.Subscriber("graph", SharedSpaceGraph, lambda g: versions.append(g.version))
         obstacles = rospy.wait_for_message("obstacles", ObstacleArray, rospy.Duration(60))
-        graph_pub = self.publisher("graph", SharedSpaceGraph, 1)  # the planner
-        # The planner and the dssg node (the same obstacles: it publishes no new graph).
-        obstacle_pub = self.publisher("obstacles", ObstacleArray, 2)
+        obstacle_pub = self.publisher("obstacles", ObstacleArray, 2)  # the planner and the dssg node
+        self.wait_for(lambda: versions, "no graph")
 
         long_client = self.client()
         long_client.send_goal(LONG)
         self.wait_until_accepted(long_client, "the long goal")
         rospy.sleep(0.5)  # (nothing else is queued: its plan starts at once)
 
-        # A graph and obstacles arrive during the plan (the same scene; the graph under a
-        # new version number, which the next plan must report).
-        newer = copy.deepcopy(graph)
-        newer.version = graph.version + 100
-        graph_pub.publish(newer)
-        obstacle_pub.publish(obstacles)
+        # Obstacles arrive during the plan, the scene's and a crate where the pringles go,
+        # and with them a new graph (the dssg node counts the crate); then a malformed
+        # obstacle message, which must not take their place.
+        before = versions[-1]
+        blocked = copy.deepcopy(obstacles)
+        blocked.obstacles.append(box("crate", PRINGLES_GOAL, 0.12))
+        obstacle_pub.publish(blocked)
+        self.wait_for(lambda: versions[-1] > before, "no new graph for the crate")
+        malformed = copy.deepcopy(obstacles)
+        malformed.obstacles.append(box("nan_box", (math.nan, 0.0, 1.0), 0.1))
+        obstacle_pub.publish(malformed)
         rospy.sleep(0.5)
 
         # A goal sent now is queued behind the long one, and its cancel is answered, while
@@ -85,13 +104,15 @@ class TestBusyTransferPlanner(unittest.TestCase):
         self.assertEqual(long_client.get_state(), GoalStatus.PREEMPTED, long_client.get_goal_status_text())
         self.assertEqual(long_client.get_result().result.val, ResultCode.CANCELED, long_client.get_result().message)
 
-        # The next goal is planned on the graph that came during the long plan.
+        # The next goal is planned on the graph and the obstacles that came during the
+        # long plan: the crate stands where the pringles go.
         last = self.client()
         last.send_goal(SHORT)
         self.assertTrue(last.wait_for_result(rospy.Duration(60)))
         result = last.get_result()
-        self.assertEqual(result.result.val, ResultCode.SUCCESS, result.message)
-        self.assertEqual(result.graph_version, newer.version)
+        self.assertEqual(result.graph_version, versions[-1])
+        self.assertNotEqual(result.result.val, ResultCode.SUCCESS, result.message)
+        self.assertIn("crate", result.message)
 
 
 if __name__ == "__main__":

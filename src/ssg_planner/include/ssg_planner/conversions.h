@@ -49,6 +49,11 @@ ssg_msgs::Obstacle toMsg(const Obstacle& obstacle);
 /// Moves the World's arms to the base poses of a D-SSG message (arms it does not know
 /// are reported in @p warnings). @return true when the graph changed.
 bool applyGraph(World& world, const ssg_msgs::SharedSpaceGraph& msg, std::string& warnings);
+/// The obstacles of a message in @p frame (the graph frame; an empty frame_id is taken
+/// for it). @return false (why in @p error) on a malformed message or another frame;
+/// @p out is then left as it was.
+bool obstaclesIn(const std::string& frame, const ssg_msgs::ObstacleArray& msg, std::vector<Obstacle>& out,
+                 std::string& error);
 /// Replaces the World's obstacles by a message's (graph frame). @return false (why in
 /// @p error) on a malformed message or another frame; the World is then unchanged.
 bool applyObstacles(World& world, const ssg_msgs::ObstacleArray& msg, std::string& error);

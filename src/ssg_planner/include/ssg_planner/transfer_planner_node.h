@@ -54,7 +54,7 @@ private:
   void work();
   /// Applies the graph and obstacles that came since the last plan (either may be null).
   void applyPending(const ssg_msgs::SharedSpaceGraph::ConstPtr& graph,
-                    const ssg_msgs::ObstacleArray::ConstPtr& obstacles);
+                    std::optional<std::vector<Obstacle>> obstacles);
   void plan(GoalHandle gh);
   /// A leg's motion planned by World arm @p arm's planner node.
   PlanResult planRemotely(std::size_t arm, const std::vector<double>& start, const std::vector<double>& goal,
@@ -65,6 +65,7 @@ private:
   std::optional<World> world_;
   std::unique_ptr<ManipulationPlanner> planner_;  // rebuilt when the world changed
   std::uint64_t graph_version_ = 0;
+  std::string frame_;  // the graph frame
   bool remote_ = false;
   std::string arm_planners_ns_ = "/";
   std::map<std::size_t, ros::ServiceClient> arm_clients_;
@@ -72,7 +73,7 @@ private:
   // Goals, and the latest graph and obstacles not yet applied, under queue_mutex_.
   std::deque<GoalHandle> queue_;
   ssg_msgs::SharedSpaceGraph::ConstPtr pending_graph_;
-  ssg_msgs::ObstacleArray::ConstPtr pending_obstacles_;
+  std::optional<std::vector<Obstacle>> pending_obstacles_;  // checked, in the graph frame
   std::optional<GoalHandle> active_;  // the goal being planned
   std::atomic<bool> cancel_active_{false};
   std::mutex queue_mutex_;

@@ -303,16 +303,22 @@ bool applyGraph(World& world, const ssg_msgs::SharedSpaceGraph& msg, std::string
   return !graph.setBasePoses(moves).empty();
 }
 
+bool obstaclesIn(const std::string& frame, const ssg_msgs::ObstacleArray& msg, std::vector<Obstacle>& out,
+                 std::string& error)
+{
+  if (!msg.header.frame_id.empty() && msg.header.frame_id != frame)
+  {
+    error = "obstacles in frame '" + msg.header.frame_id + "', expected '" + frame + "'";
+    return false;
+  }
+  return fromMsg(msg, out, error);
+}
+
 bool applyObstacles(World& world, const ssg_msgs::ObstacleArray& msg, std::string& error)
 {
   std::vector<Obstacle> obstacles;
-  if (!fromMsg(msg, obstacles, error))
+  if (!obstaclesIn(world.scene().frame, msg, obstacles, error))
     return false;
-  if (!msg.header.frame_id.empty() && msg.header.frame_id != world.scene().frame)
-  {
-    error = "obstacles in frame '" + msg.header.frame_id + "', expected '" + world.scene().frame + "'";
-    return false;
-  }
   world.graph().setObstacles(std::move(obstacles));
   return true;
 }

@@ -13,6 +13,7 @@ namespace ssg
 TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh)
 {
   world_.emplace(loadWorld(pnh_));
+  frame_ = world_->scene().frame;
   graph_version_ = world_->graph().version();
   pnh_.param("remote_arm_planners", remote_, false);
   pnh_.param("arm_planners_ns", arm_planners_ns_, std::string("/"));
@@ -89,15 +90,23 @@ void TransferPlannerNode::onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& ms
 
 void TransferPlannerNode::onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg)
 {
+  // Checked here, so that a malformed message never takes the place of a good one.
+  std::vector<Obstacle> obstacles;
+  std::string error;
+  if (!obstaclesIn(frame_, *msg, obstacles, error))
+  {
+    ROS_WARN("transfer_planner: ignoring an obstacle message: %s", error.c_str());
+    return;
+  }
   {
     std::lock_guard<std::mutex> lock(queue_mutex_);
-    pending_obstacles_ = msg;
+    pending_obstacles_ = std::move(obstacles);
   }
   queue_cv_.notify_one();
 }
 
 void TransferPlannerNode::applyPending(const ssg_msgs::SharedSpaceGraph::ConstPtr& graph,
-                                       const ssg_msgs::ObstacleArray::ConstPtr& obstacles)
+                                       std::optional<std::vector<Obstacle>> obstacles)
 {
   if (graph)
   {
@@ -110,11 +119,8 @@ void TransferPlannerNode::applyPending(const ssg_msgs::SharedSpaceGraph::ConstPt
   }
   if (obstacles)
   {
-    std::string error;
-    if (applyObstacles(*world_, *obstacles, error))
-      planner_.reset();
-    else
-      ROS_WARN("transfer_planner: ignoring an obstacle message: %s", error.c_str());
+    world_->graph().setObstacles(std::move(*obstacles));
+    planner_.reset();
   }
 }
 
@@ -124,7 +130,7 @@ void TransferPlannerNode::work()
   {
     std::optional<GoalHandle> gh;
     ssg_msgs::SharedSpaceGraph::ConstPtr graph;
-    ssg_msgs::ObstacleArray::ConstPtr obstacles;
+    std::optional<std::vector<Obstacle>> obstacles;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
       queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty() || pending_graph_ || pending_obstacles_; });
@@ -140,7 +146,14 @@ void TransferPlannerNode::work()
         cancel_active_ = false;
       }
     }
-    applyPending(graph, obstacles);
+    try
+    {
+      applyPending(graph, std::move(obstacles));
+    }
+    catch (const std::exception& e)
+    {
+      ROS_ERROR("transfer_planner: a graph or obstacle message could not be applied: %s", e.what());
+    }
     if (!gh)
       continue;
     try
