@@ -10,7 +10,7 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from ssg_msgs.msg import PlanTransferAction, ResultCode
+from ssg_msgs.msg import PlanTransferAction, PlanTransferActionFeedback, ResultCode
 from transfer_goals import transfer_goal
 
 GOAL = (-0.691947, -0.3995, 0.0)  # the scene's task goal, by r5
@@ -55,6 +55,31 @@ class TestTransferPlanner(unittest.TestCase):
             # Legs follow each other in time.
             starts = [leg.start_time for leg in res.plan.legs]
             self.assertEqual(starts, sorted(starts))
+
+    def test_feedback_names_each_stage(self):
+        # (Read from the feedback topic itself: a client drops feedback that it gets after
+        # the result, which comes on its own topic, and this plan takes a millisecond.)
+        stages = []
+        rospy.Subscriber("plan_transfer/feedback", PlanTransferActionFeedback, lambda m: stages.append(m))
+        c = self.client()
+        deadline = rospy.Time.now() + rospy.Duration(30)
+        while not stages and rospy.Time.now() < deadline:  # the feedback of a first goal shows the connection
+            c.send_goal_and_wait(goal(seed=6), rospy.Duration(60))
+        self.assertTrue(stages, "no feedback")
+        c.send_goal(goal(seed=5))
+        goal_id = c.gh.comm_state_machine.action_goal.goal_id.id
+        self.assertTrue(c.wait_for_result(rospy.Duration(60)))
+        self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_goal_status_text())
+        expected = ["queued", "planning", "arm sequence", "pick by r1/arm", "handoff r1/arm -> r6/arm",
+                    "handoff r6/arm -> r5/arm", "place by r5/arm"]
+
+        def ours():
+            return [m.feedback.stage for m in stages if m.status.goal_id.id == goal_id]
+
+        deadline = rospy.Time.now() + rospy.Duration(10)
+        while len(ours()) < len(expected) and rospy.Time.now() < deadline:
+            rospy.sleep(0.02)
+        self.assertEqual(ours(), expected)
 
     def test_bad_goals_have_their_own_codes(self):
         state, res = self.run_goal(goal(obj="mug"))

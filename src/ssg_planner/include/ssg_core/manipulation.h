@@ -86,6 +86,9 @@ struct ManipulationOptions
   /// grasp, lift, meet-point and place configurations are the same as SSG's. Each leg
   /// records its own arm's part of the composite trajectory.
   bool centralized = false;
+  /// When set, called as the plan enters each stage, with its name: "arm sequence",
+  /// "pick by <arm>", "handoff <giver> -> <receiver>", "place by <arm>".
+  std::function<void(const std::string& stage)> progress;
 };
 
 /// Plans the tasks of a World's scene: builds the collision world from the scene (arms

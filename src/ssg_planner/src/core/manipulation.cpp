@@ -208,7 +208,12 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
         return finish(TaskCode::GOAL_IN_COLLISION, "the object at its goal would be inside " + hit);
   }
 
+  const auto stage = [&](const std::string& name) {
+    if (opt.progress)
+      opt.progress(name);
+  };
   // Stage 1: arm sets and arm sequence on the graph (Algorithm 2, lines 1-5).
+  stage("arm sequence");
   const auto t_seq = Clock::now();
   const ArmSequence seq =
       shortestSequence(world_.graph(), start_pose.translation(), goal.translation(), world_.searchMethod());
@@ -521,6 +526,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
 
   // Stage 2: the primitive tasks (Algorithm 2, lines 6-7).
   const std::size_t first = static_cast<std::size_t>(tp.sequence.front());
+  stage("pick by " + world_.arms()[first].id);
   std::vector<double> q;
   PlanResult r;
   const int c_first = collision_arm_[first];
@@ -640,6 +646,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   {
     const std::size_t a = static_cast<std::size_t>(tp.sequence[k]);
     const std::size_t b = static_cast<std::size_t>(tp.sequence[k + 1]);
+    stage("handoff " + world_.arms()[a].id + " -> " + world_.arms()[b].id);
     const int ca = collision_arm_[a], cb = collision_arm_[b];
     const auto tm = Clock::now();
     const auto& na = world_.graph().nodes()[tp.sequence[k]];
@@ -808,6 +815,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   }
 
   const std::size_t last = static_cast<std::size_t>(tp.sequence.back());
+  stage("place by " + world_.arms()[last].id);
   const int cl = collision_arm_[last];
   // Place: the tool where the held object sits at the goal (any turn about the
   // vertical), reached from just above it; a planar arm puts it down where it is.

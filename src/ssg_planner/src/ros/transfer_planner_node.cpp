@@ -198,6 +198,11 @@ void TransferPlannerNode::plan(GoalHandle gh)
   o.motion.time_limit = goal->time_limit > 0.0 ? goal->time_limit : 5.0;
   o.motion.seed = goal->seed ? goal->seed : 1;
   o.motion.canceled = [this] { return cancel_active_.load(); };
+  o.progress = [&gh](const std::string& stage) {
+    ssg_msgs::PlanTransferFeedback f;
+    f.stage = stage;
+    gh.publishFeedback(f);
+  };
 
   if (!planner_)
   {
