@@ -11,7 +11,7 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from ssg_msgs.msg import PlanTransferAction, PlanTransferActionFeedback, ResultCode
-from transfer_goals import transfer_goal
+from transfer_goals import check_plan, transfer_goal
 
 GOAL = (-0.691947, -0.3995, 0.0)  # the scene's task goal, by r5
 
@@ -52,9 +52,7 @@ class TestTransferPlanner(unittest.TestCase):
             for leg in res.plan.legs:
                 self.assertEqual(len(leg.trajectory.joint_names), 1)
                 self.assertGreaterEqual(len(leg.trajectory.points), 1)
-            # Legs follow each other in time.
-            starts = [leg.start_time for leg in res.plan.legs]
-            self.assertEqual(starts, sorted(starts))
+            check_plan(self, res.plan)
 
     def test_feedback_names_each_stage(self):
         # (Read from the feedback topic itself: a client drops feedback that it gets after

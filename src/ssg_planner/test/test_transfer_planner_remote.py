@@ -10,7 +10,7 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from ssg_msgs.msg import PlanTransferAction, ResultCode
-from transfer_goals import transfer_goal
+from transfer_goals import check_plan, transfer_goal
 
 
 def goal(seed):
@@ -36,6 +36,8 @@ class TestRemoteArmPlanners(unittest.TestCase):
             self.assertEqual(local_state, GoalStatus.SUCCEEDED, local.message)
             self.assertEqual(remote_state, GoalStatus.SUCCEEDED, remote.message)
             self.assertEqual(remote.result.val, ResultCode.SUCCESS)
+            check_plan(self, remote.plan)
+            check_plan(self, local.plan)
             self.assertEqual(remote.plan.arm_sequence, local.plan.arm_sequence)
             self.assertEqual(len(remote.plan.legs), len(local.plan.legs))
             # The same legs between the same configurations (grasps, meet points and place

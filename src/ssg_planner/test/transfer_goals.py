@@ -1,4 +1,6 @@
-"""PlanTransfer goals for the rostests."""
+"""PlanTransfer goals for the rostests, and a re-check of the plans they get."""
+import math
+
 from geometry_msgs.msg import Pose
 from ssg_msgs.msg import PlanTransferGoal
 
@@ -14,3 +16,27 @@ def transfer_goal(obj, xyz, planner="", seed=0, time_limit=2.0):
     g.seed = seed
     g.time_limit = time_limit
     return g
+
+
+def check_plan(test, plan):
+    """Re-checks a plan as received: each leg's times rise from 0 and its values are
+    finite, legs follow each other without overlap, and each arm starts each leg where its
+    previous leg ended."""
+    test.assertTrue(plan.legs, "a plan without legs")
+    end, last = 0.0, {}
+    for k, leg in enumerate(plan.legs):
+        what = f"leg {k} ({leg.arm} {leg.purpose})"
+        points = leg.trajectory.points
+        test.assertTrue(points, what + " has no points")
+        times = [p.time_from_start.to_sec() for p in points]
+        test.assertAlmostEqual(times[0], 0.0, places=9, msg=what)
+        test.assertTrue(all(b > a for a, b in zip(times, times[1:])), what + ": times do not rise")
+        for p in points:
+            test.assertEqual(len(p.positions), len(leg.trajectory.joint_names), what)
+            test.assertTrue(all(math.isfinite(x) for x in p.positions), what)
+        test.assertGreaterEqual(leg.start_time, end - 1e-9, what + " starts before the leg before it ends")
+        end = leg.start_time + times[-1]
+        if leg.arm in last:
+            for x, y in zip(points[0].positions, last[leg.arm]):
+                test.assertAlmostEqual(x, y, places=6, msg=what + " starts where its arm is not")
+        last[leg.arm] = points[-1].positions
