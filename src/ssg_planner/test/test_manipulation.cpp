@@ -515,7 +515,7 @@ TEST(Manipulation, PalmSearchFindsAThinPalm)
   std::filesystem::create_directories(robots);
   std::filesystem::copy_file(ssg_test::robotsDir() + "/common.xacro", robots + "/common.xacro",
                              std::filesystem::copy_options::overwrite_existing);
-  std::ofstream(robots + "/lrmate200ic.urdf.xacro") << text;
+  ssg_test::writeFile("thin_palm_robots/lrmate200ic.urdf.xacro", text);
   const std::string scene = R"(name: thin_palm
 frame: world
 robots:
