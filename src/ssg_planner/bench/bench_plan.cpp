@@ -178,6 +178,49 @@ void stateChecks(const ssg::World& world, double cap)
               world.scene().name.c_str(), world.arms()[0].id.c_str(), qs.size(), colliding, check_us, cap, bound_us);
 }
 
+/// After a world change (the scene's disturbances applied; without any, its obstacles
+/// set again), what bringing a planner up to date costs against building one anew
+/// (medians of 21; the first task planned after each, seeds 1-21).
+void worldChange(const std::string& file)
+{
+  ssg::World world = ssg::World::load(file);
+  ssg::ManipulationPlanner kept(world);
+  if (world.scene().disturbances.empty())
+    world.graph().setObstacles(world.graph().obstacles());
+  for (const auto& d : world.scene().disturbances)
+    world.apply(d);
+  const auto& task = world.scene().tasks.at(0);
+  using Clock = std::chrono::steady_clock;
+  const auto ms = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
+  std::vector<double> build, update, after_build, after_update;
+  int same = 0;
+  for (int s = 1; s <= 21; ++s)
+  {
+    ssg::ManipulationOptions o;
+    o.motion.seed = static_cast<std::uint64_t>(s);
+    const auto t0 = Clock::now();
+    ssg::ManipulationPlanner fresh(world);
+    const auto t1 = Clock::now();
+    const ssg::TaskPlan a = fresh.plan(task.object, task.goal, o);
+    const auto t2 = Clock::now();
+    kept.update();
+    const auto t3 = Clock::now();
+    const ssg::TaskPlan b = kept.plan(task.object, task.goal, o);
+    const auto t4 = Clock::now();
+    build.push_back(ms(t0, t1));
+    after_build.push_back(ms(t1, t2));
+    update.push_back(ms(t2, t3));
+    after_update.push_back(ms(t3, t4));
+    same += a.code == b.code && a.legs.size() == b.legs.size();
+  }
+  std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.3f | %d of 21 |\n", world.scene().name.c_str(),
+              world.scene().disturbances.size(), percentile(build, 0.5), percentile(after_build, 0.5),
+              percentile(update, 0.5), percentile(after_update, 0.5), same);
+  std::fflush(stdout);
+}
+
 /// Where the time of one task goes: IK, meet points and each leg's motion (medians).
 void breakdown(const std::string& scene, const std::string& task, const Stats& st)
 {
@@ -319,6 +362,17 @@ int benchMain(int argc, char** argv)
           breakdown(name, task.name, vs);
       }
     }
+  }
+  if (!scenes.empty())
+  {
+    std::printf("\nReplanning after a world change (the scene's disturbances, or its obstacles set again): a planner "
+                "built anew against one brought up to date (ManipulationPlanner::update), each followed by the first "
+                "task's plan; medians of 21 (seeds 1-21).\n\n");
+    std::printf("| scene | disturbances | new planner [ms] | then plan [ms] | update [ms] | then plan [ms] | same "
+                "result |\n|---|---:|---:|---:|---:|---:|---:|\n");
+    for (const auto& file : scenes)
+      worldChange(file);
+    std::printf("\n");
   }
   rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, robots_dir, csv);
   rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, robots_dir,

@@ -472,6 +472,39 @@ TEST(Manipulation, ACanceledPlanStopsInItsSearchWithItsOwnCode)
   expectSoundPlan(world, next, t.goal);
 }
 
+TEST(Manipulation, AnUpdatedPlannerPlansAsOneBuiltAnew)
+{
+  // The grocery scene's disturbances (the MOVO drives towards fanuc_a; a box falls in)
+  // applied to the World: the planner built before them, updated, plans what a planner
+  // built after them plans, seed for seed.
+  ssg::World world = load("grocery_four_arms");
+  ssg::ManipulationPlanner updated(world);
+  ASSERT_FALSE(world.scene().disturbances.empty());
+  for (const auto& d : world.scene().disturbances)
+    world.apply(d);
+  updated.update();
+  ssg::ManipulationPlanner fresh(world);
+  for (const auto& task : world.scene().tasks)
+    for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    {
+      SCOPED_TRACE(task.name + ", seed " + std::to_string(seed));
+      ssg::ManipulationOptions o;
+      o.motion.seed = seed;
+      const ssg::TaskPlan a = updated.plan(task.object, task.goal, o), b = fresh.plan(task.object, task.goal, o);
+      ASSERT_EQ(a.code, b.code) << a.message << " / " << b.message;
+      EXPECT_EQ(a.message, b.message);
+      EXPECT_EQ(a.sequence, b.sequence);
+      ASSERT_EQ(a.legs.size(), b.legs.size());
+      for (std::size_t k = 0; k < a.legs.size(); ++k)
+      {
+        EXPECT_EQ(a.legs[k].purpose, b.legs[k].purpose);
+        EXPECT_EQ(a.legs[k].trajectory.q, b.legs[k].trajectory.q) << a.legs[k].purpose;
+      }
+      if (a.ok())
+        expectSoundPlan(world, a, task.goal);
+    }
+}
+
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
 {
   // The two-table handoff with a box (9 x 10 x 16 cm) for the can: deeper than the

@@ -103,6 +103,13 @@ public:
   explicit ManipulationPlanner(const World& world, double link_padding = 0.0);
   ~ManipulationPlanner();
 
+  /// Brings the collision world up to the World as it is now: each robot's base where
+  /// the graph has it, the graph's obstacles in place of those it had, the objects where
+  /// the World has them. What a node does
+  /// when the graph or the obstacles change: the same plans as a planner built anew, for
+  /// a small part of the time (see the README).
+  void update();
+
   /// Plans carrying @p object to @p goal (world frame). The collision world is put back
   /// as it was after each plan.
   TaskPlan plan(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options);
@@ -133,6 +140,8 @@ public:
 
 private:
   void build();
+  /// Where scene robot @p r's base is, by the graph (a mobile base may have moved).
+  Eigen::Isometry3d basePose(std::size_t r) const;
   /// Puts the collision world back as built: arms home, objects where the World has
   /// them, the allowed pairs as they were.
   void reset();
@@ -141,6 +150,7 @@ private:
   double padding_;
   std::unique_ptr<CollisionWorld> collision_;
   std::vector<int> collision_arm_;
+  std::vector<int> collision_robot_;  // per scene robot, -1 for one without arms
   std::vector<std::vector<double>> home_;
   std::vector<Eigen::Vector3d> approach_;
   std::vector<double> palm_gap_;

@@ -41,7 +41,7 @@ private:
   ros::NodeHandle nh_, pnh_;
   std::string arm_id_;
   std::optional<World> world_;
-  std::unique_ptr<ManipulationPlanner> planner_;  // its collision world; rebuilt when the world changed
+  std::unique_ptr<ManipulationPlanner> planner_;  // its collision world; updated as the world changes
   std::size_t arm_ = 0;                           // index into World::arms()
   std::map<std::string, double> joints_;          // last known joint positions [rad]
   std::mutex mutex_;

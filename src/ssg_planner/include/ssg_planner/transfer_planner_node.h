@@ -63,7 +63,7 @@ private:
   ros::NodeHandle nh_, pnh_;
   // The world and its planner are the worker thread's alone (after construction).
   std::optional<World> world_;
-  std::unique_ptr<ManipulationPlanner> planner_;  // rebuilt when the world changed
+  std::unique_ptr<ManipulationPlanner> planner_;  // built at the first goal, updated as the world changes
   std::uint64_t graph_version_ = 0;
   std::string frame_;  // the graph frame
   bool remote_ = false;

@@ -99,6 +99,7 @@ void ManipulationPlanner::build()
   co.link_padding = padding_;
   collision_ = std::make_unique<CollisionWorld>(co);
   collision_arm_.assign(world_.arms().size(), -1);
+  collision_robot_.assign(s.robots.size(), -1);
   home_.assign(world_.arms().size(), {});
   approach_.assign(world_.arms().size(), Eigen::Vector3d::UnitZ());
   for (std::size_t r = 0; r < s.robots.size(); ++r)
@@ -109,11 +110,8 @@ void ManipulationPlanner::build()
     std::vector<std::pair<std::string, std::shared_ptr<const ArmModel>>> chains;
     for (std::size_t a : arms)
       chains.emplace_back(world_.arms()[a].id, world_.arms()[a].chain);
-    // The base where the graph has it (a mobile base may have moved).
-    const int node = world_.graph().find(world_.arms()[arms[0]].id);
-    const Eigen::Isometry3d base =
-        world_.graph().nodes()[node].arm.base_pose * world_.arms()[arms[0]].root_in_base.inverse();
-    collision_->addRobot(s.robots[r].name, world_.arms()[arms[0]].model, base, s.robots[r].joints, chains);
+    collision_robot_[r] =
+        collision_->addRobot(s.robots[r].name, world_.arms()[arms[0]].model, basePose(r), s.robots[r].joints, chains);
     for (std::size_t a : arms)
     {
       const WorldArm& wa = world_.arms()[a];
@@ -162,6 +160,24 @@ void ManipulationPlanner::build()
   for (const auto& o : s.objects)
     collision_->addObject(Obstacle{o.name, o.shape, world_.objectPose(o.name)});
   allowed_ = collision_->allowedSnapshot();
+}
+
+Eigen::Isometry3d ManipulationPlanner::basePose(std::size_t r) const
+{
+  const std::size_t a = world_.armsOf(r).at(0);
+  const int node = world_.graph().find(world_.arms()[a].id);
+  return world_.graph().nodes()[node].arm.base_pose * world_.arms()[a].root_in_base.inverse();
+}
+
+void ManipulationPlanner::update()
+{
+  for (std::size_t r = 0; r < collision_robot_.size(); ++r)
+    if (collision_robot_[r] >= 0)
+      collision_->setBasePose(collision_robot_[r], basePose(r));
+  collision_->clearObstacles();
+  for (const auto& o : world_.graph().obstacles())
+    collision_->addObstacle(o);
+  reset();  // (the objects, too)
 }
 
 TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isometry3d& goal,

@@ -41,8 +41,8 @@ void ArmPlannerNode::onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg)
 {
   std::lock_guard<std::mutex> lock(mutex_);
   std::string warnings;
-  if (applyGraph(*world_, *msg, warnings))
-    planner_.reset();
+  if (applyGraph(*world_, *msg, warnings) && planner_)
+    planner_->update();
   if (!warnings.empty())
     ROS_WARN_THROTTLE(10.0, "arm_planner: %s", warnings.c_str());
 }
@@ -56,7 +56,8 @@ void ArmPlannerNode::onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg)
     ROS_WARN("arm_planner: ignoring an obstacle message: %s", error.c_str());
     return;
   }
-  planner_.reset();
+  if (planner_)
+    planner_->update();
 }
 
 void ArmPlannerNode::onJointStates(const sensor_msgs::JointState::ConstPtr& msg)

@@ -108,11 +108,11 @@ void TransferPlannerNode::onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& m
 void TransferPlannerNode::applyPending(const ssg_msgs::SharedSpaceGraph::ConstPtr& graph,
                                        std::optional<std::vector<Obstacle>> obstacles)
 {
+  bool changed = false;
   if (graph)
   {
     std::string warnings;
-    if (applyGraph(*world_, *graph, warnings))
-      planner_.reset();
+    changed = applyGraph(*world_, *graph, warnings);
     if (!warnings.empty())
       ROS_WARN_THROTTLE(10.0, "transfer_planner: %s", warnings.c_str());
     graph_version_ = graph->version;
@@ -120,8 +120,10 @@ void TransferPlannerNode::applyPending(const ssg_msgs::SharedSpaceGraph::ConstPt
   if (obstacles)
   {
     world_->graph().setObstacles(std::move(*obstacles));
-    planner_.reset();
+    changed = true;
   }
+  if (changed && planner_)
+    planner_->update();  // (far cheaper than building it anew)
 }
 
 void TransferPlannerNode::work()
