@@ -363,6 +363,15 @@ int benchMain(int argc, char** argv)
       }
     }
   }
+  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, robots_dir, csv);
+  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, robots_dir,
+       csv);
+  for (double t : fenced_time_limits)
+  {
+    std::printf("\n");
+    header(t);
+    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, robots_dir, csv);
+  }
   if (!scenes.empty())
   {
     std::printf("\nReplanning after a world change (the scene's disturbances, or its obstacles set again): a planner "
@@ -372,16 +381,6 @@ int benchMain(int argc, char** argv)
                 "result |\n|---|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& file : scenes)
       worldChange(file);
-    std::printf("\n");
-  }
-  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, robots_dir, csv);
-  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, robots_dir,
-       csv);
-  for (double t : fenced_time_limits)
-  {
-    std::printf("\n");
-    header(t);
-    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, robots_dir, csv);
   }
   if (csv)
     std::fclose(csv);
