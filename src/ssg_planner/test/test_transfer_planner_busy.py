@@ -2,8 +2,9 @@
 """rostest: while the transfer planner plans a long transfer, graphs and obstacles that
 arrive do not hold up the action server: a goal sent meanwhile is queued and can be
 canceled before the long plan ends; the long plan, canceled, stops with its own code;
-and the next goal is planned on the latest graph and obstacles (a malformed obstacle
-message after them notwithstanding)."""
+and the next goals are planned on the latest graph and obstacles: a malformed obstacle
+message does not take the place of good ones, nor a graph message with malformed nodes
+undo the good poses before it."""
 import copy
 import math
 import unittest
@@ -21,6 +22,7 @@ from transfer_goals import transfer_goal
 LONG = transfer_goal("cereal", (0.32, -0.6, 0.94), planner="rrtstar", seed=1, time_limit=30.0)
 PRINGLES_GOAL = (0.4, -0.5, 0.90)
 SHORT = transfer_goal("pringles", PRINGLES_GOAL, seed=1, time_limit=5.0)
+CEREAL = transfer_goal("cereal", (0.32, -0.6, 0.94), seed=1, time_limit=5.0)
 
 
 def box(name, xyz, size):
@@ -60,28 +62,41 @@ class TestBusyTransferPlanner(unittest.TestCase):
         return pub
 
     def test_goals_are_served_while_a_long_plan_runs(self):
-        versions = []
-        rospy.Subscriber("graph", SharedSpaceGraph, lambda g: versions.append(g.version))
+        graphs = []
+        rospy.Subscriber("graph", SharedSpaceGraph, graphs.append)
         obstacles = rospy.wait_for_message("obstacles", ObstacleArray, rospy.Duration(60))
         obstacle_pub = self.publisher("obstacles", ObstacleArray, 2)  # the planner and the dssg node
-        self.wait_for(lambda: versions, "no graph")
+        graph_pub = self.publisher("graph", SharedSpaceGraph, 2)  # the planner and this test
+        self.wait_for(lambda: graphs, "no graph")
 
         long_client = self.client()
         long_client.send_goal(LONG)
         self.wait_until_accepted(long_client, "the long goal")
         rospy.sleep(0.5)  # (nothing else is queued: its plan starts at once)
 
-        # Obstacles arrive during the plan, the scene's and a crate where the pringles go,
-        # and with them a new graph (the dssg node counts the crate); then a malformed
-        # obstacle message, which must not take their place.
-        before = versions[-1]
+        # During the plan: obstacles, the scene's and a crate where the pringles go, and
+        # with them a new graph (the dssg node counts the crate); a malformed obstacle
+        # message, which must not take their place; a graph that moves the MOVO 10 m
+        # away, then one whose nodes' poses are malformed, which must not undo the move.
+        before = graphs[-1].version
         blocked = copy.deepcopy(obstacles)
-        blocked.obstacles.append(box("crate", PRINGLES_GOAL, 0.12))
+        blocked.obstacles.append(box("crate", PRINGLES_GOAL, 0.08))
         obstacle_pub.publish(blocked)
-        self.wait_for(lambda: versions[-1] > before, "no new graph for the crate")
+        self.wait_for(lambda: graphs[-1].version > before, "no new graph for the crate")
         malformed = copy.deepcopy(obstacles)
         malformed.obstacles.append(box("nan_box", (math.nan, 0.0, 1.0), 0.1))
         obstacle_pub.publish(malformed)
+        moved = copy.deepcopy(graphs[-1])
+        moved.version += 100
+        for node in moved.nodes:
+            node.base_pose.position.x += 10.0
+        graph_pub.publish(moved)
+        rospy.sleep(0.3)
+        malformed_graph = copy.deepcopy(moved)
+        malformed_graph.version += 1
+        for node in malformed_graph.nodes:
+            node.base_pose.position.x = math.nan
+        graph_pub.publish(malformed_graph)
         rospy.sleep(0.5)
 
         # A goal sent now is queued behind the long one, and its cancel is answered, while
@@ -104,15 +119,20 @@ class TestBusyTransferPlanner(unittest.TestCase):
         self.assertEqual(long_client.get_state(), GoalStatus.PREEMPTED, long_client.get_goal_status_text())
         self.assertEqual(long_client.get_result().result.val, ResultCode.CANCELED, long_client.get_result().message)
 
-        # The next goal is planned on the graph and the obstacles that came during the
-        # long plan: the crate stands where the pringles go.
-        last = self.client()
-        last.send_goal(SHORT)
-        self.assertTrue(last.wait_for_result(rospy.Duration(60)))
-        result = last.get_result()
-        self.assertEqual(result.graph_version, versions[-1])
-        self.assertNotEqual(result.result.val, ResultCode.SUCCESS, result.message)
-        self.assertIn("crate", result.message)
+        # The next goals are planned on what came during the long plan: the crate stands
+        # where the pringles go, and the MOVO is out of the cereal's reach.
+        self.assertEqual(self.run_goal(SHORT, malformed_graph.version), ResultCode.GOAL_IN_COLLISION)
+        self.assertEqual(self.run_goal(CEREAL, malformed_graph.version), ResultCode.NO_INIT_ARM)
+
+    def run_goal(self, goal, graph_version):
+        c = self.client()
+        c.send_goal(goal)
+        self.assertTrue(c.wait_for_result(rospy.Duration(60)), "no result")
+        result = c.get_result()
+        self.assertEqual(result.graph_version, graph_version)
+        if result.result.val == ResultCode.GOAL_IN_COLLISION:
+            self.assertIn("crate", result.message)
+        return result.result.val
 
 
 if __name__ == "__main__":

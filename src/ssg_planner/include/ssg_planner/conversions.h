@@ -13,7 +13,9 @@
 #include <ssg_msgs/SharedSpaceGraph.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ssg_core/graph.h"
@@ -46,8 +48,14 @@ ssg_msgs::MeetPoint toMsg(const SharedSpaceGraph& graph, const MeetPoint& mp);
 bool fromMsg(const ssg_msgs::ObstacleArray& msg, std::vector<Obstacle>& out, std::string& error);
 ssg_msgs::Obstacle toMsg(const Obstacle& obstacle);
 
-/// Moves the World's arms to the base poses of a D-SSG message (arms it does not know
-/// are reported in @p warnings). @return true when the graph changed.
+/// The base poses of a D-SSG message, by node index (@p find: an arm id's index, -1 if
+/// none); nodes it does not know or whose pose is malformed are left out and reported in
+/// @p warnings.
+std::vector<std::pair<int, Eigen::Isometry3d>> basePoses(const ssg_msgs::SharedSpaceGraph& msg,
+                                                         const std::function<int(const std::string&)>& find,
+                                                         std::string& warnings);
+/// Moves the World's arms to the base poses of a D-SSG message (see basePoses).
+/// @return true when the graph changed.
 bool applyGraph(World& world, const ssg_msgs::SharedSpaceGraph& msg, std::string& warnings);
 /// The obstacles of a message in @p frame (the graph frame; an empty frame_id is taken
 /// for it). @return false (why in @p error) on a malformed message or another frame;

@@ -52,8 +52,9 @@ private:
   void onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg);
   void onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg);
   void work();
-  /// Applies the graph and obstacles that came since the last plan (either may be null).
-  void applyPending(const ssg_msgs::SharedSpaceGraph::ConstPtr& graph,
+  /// Applies the base poses, graph version and obstacles that came since the last plan
+  /// (each may be empty).
+  void applyPending(const std::map<int, Eigen::Isometry3d>& bases, std::optional<std::uint64_t> graph_version,
                     std::optional<std::vector<Obstacle>> obstacles);
   void plan(GoalHandle gh);
   /// A leg's motion planned by World arm @p arm's planner node.
@@ -65,14 +66,16 @@ private:
   std::optional<World> world_;
   std::unique_ptr<ManipulationPlanner> planner_;  // built at the first goal, updated as the world changes
   std::uint64_t graph_version_ = 0;
-  std::string frame_;  // the graph frame
+  std::string frame_;                   // the graph frame
+  std::map<std::string, int> node_index_;  // graph node index of each arm id
   bool remote_ = false;
   std::string arm_planners_ns_ = "/";
   std::map<std::size_t, ros::ServiceClient> arm_clients_;
 
   // Goals, and the latest graph and obstacles not yet applied, under queue_mutex_.
   std::deque<GoalHandle> queue_;
-  ssg_msgs::SharedSpaceGraph::ConstPtr pending_graph_;
+  std::map<int, Eigen::Isometry3d> pending_bases_;  // by graph node, the latest good pose of each
+  std::optional<std::uint64_t> pending_graph_version_;
   std::optional<std::vector<Obstacle>> pending_obstacles_;  // checked, in the graph frame
   std::optional<GoalHandle> active_;  // the goal being planned
   std::atomic<bool> cancel_active_{false};

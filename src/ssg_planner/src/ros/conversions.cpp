@@ -284,13 +284,14 @@ int resultCode(TaskCode c)
   }
   return R::FAILURE;
 }
-bool applyGraph(World& world, const ssg_msgs::SharedSpaceGraph& msg, std::string& warnings)
+std::vector<std::pair<int, Eigen::Isometry3d>> basePoses(const ssg_msgs::SharedSpaceGraph& msg,
+                                                         const std::function<int(const std::string&)>& find,
+                                                         std::string& warnings)
 {
-  auto& graph = world.graph();
   std::vector<std::pair<int, Eigen::Isometry3d>> moves;
   for (const auto& n : msg.nodes)
   {
-    const int i = graph.find(n.id);
+    const int i = find(n.id);
     Eigen::Isometry3d pose;
     std::string why;
     if (i < 0)
@@ -300,7 +301,14 @@ bool applyGraph(World& world, const ssg_msgs::SharedSpaceGraph& msg, std::string
     else
       moves.emplace_back(i, pose);
   }
-  return !graph.setBasePoses(moves).empty();
+  return moves;
+}
+
+bool applyGraph(World& world, const ssg_msgs::SharedSpaceGraph& msg, std::string& warnings)
+{
+  auto& graph = world.graph();
+  const auto find = [&graph](const std::string& id) { return graph.find(id); };
+  return !graph.setBasePoses(basePoses(msg, find, warnings)).empty();
 }
 
 bool obstaclesIn(const std::string& frame, const ssg_msgs::ObstacleArray& msg, std::vector<Obstacle>& out,

@@ -14,6 +14,8 @@ TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh
 {
   world_.emplace(loadWorld(pnh_));
   frame_ = world_->scene().frame;
+  for (std::size_t i = 0; i < world_->graph().nodes().size(); ++i)
+    node_index_[world_->graph().nodes()[i].arm.id] = static_cast<int>(i);
   graph_version_ = world_->graph().version();
   pnh_.param("remote_arm_planners", remote_, false);
   pnh_.param("arm_planners_ns", arm_planners_ns_, std::string("/"));
@@ -81,9 +83,20 @@ void TransferPlannerNode::onCancel(GoalHandle gh)
 // while one runs.
 void TransferPlannerNode::onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg)
 {
+  // Each node's latest good pose is kept: a malformed node never undoes a good one.
+  std::string warnings;
+  const auto find = [this](const std::string& id) {
+    const auto it = node_index_.find(id);
+    return it == node_index_.end() ? -1 : it->second;
+  };
+  const auto moves = basePoses(*msg, find, warnings);
+  if (!warnings.empty())
+    ROS_WARN_THROTTLE(10.0, "transfer_planner: %s", warnings.c_str());
   {
     std::lock_guard<std::mutex> lock(queue_mutex_);
-    pending_graph_ = msg;
+    for (const auto& [i, pose] : moves)
+      pending_bases_[i] = pose;
+    pending_graph_version_ = msg->version;
   }
   queue_cv_.notify_one();
 }
@@ -105,18 +118,14 @@ void TransferPlannerNode::onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& m
   queue_cv_.notify_one();
 }
 
-void TransferPlannerNode::applyPending(const ssg_msgs::SharedSpaceGraph::ConstPtr& graph,
+void TransferPlannerNode::applyPending(const std::map<int, Eigen::Isometry3d>& bases,
+                                       std::optional<std::uint64_t> graph_version,
                                        std::optional<std::vector<Obstacle>> obstacles)
 {
-  bool changed = false;
-  if (graph)
-  {
-    std::string warnings;
-    changed = applyGraph(*world_, *graph, warnings);
-    if (!warnings.empty())
-      ROS_WARN_THROTTLE(10.0, "transfer_planner: %s", warnings.c_str());
-    graph_version_ = graph->version;
-  }
+  bool changed =
+      !world_->graph().setBasePoses(std::vector<std::pair<int, Eigen::Isometry3d>>(bases.begin(), bases.end())).empty();
+  if (graph_version)
+    graph_version_ = *graph_version;
   if (obstacles)
   {
     world_->graph().setObstacles(std::move(*obstacles));
@@ -131,14 +140,18 @@ void TransferPlannerNode::work()
   for (;;)
   {
     std::optional<GoalHandle> gh;
-    ssg_msgs::SharedSpaceGraph::ConstPtr graph;
+    std::map<int, Eigen::Isometry3d> bases;
+    std::optional<std::uint64_t> graph_version;
     std::optional<std::vector<Obstacle>> obstacles;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
-      queue_cv_.wait(lock, [this] { return stopping_ || !queue_.empty() || pending_graph_ || pending_obstacles_; });
+      queue_cv_.wait(lock, [this] {
+        return stopping_ || !queue_.empty() || pending_graph_version_ || pending_obstacles_;
+      });
       if (stopping_)
         return;
-      graph.swap(pending_graph_);
+      bases.swap(pending_bases_);
+      graph_version.swap(pending_graph_version_);
       obstacles.swap(pending_obstacles_);
       if (!queue_.empty())
       {
@@ -150,7 +163,7 @@ void TransferPlannerNode::work()
     }
     try
     {
-      applyPending(graph, std::move(obstacles));
+      applyPending(bases, graph_version, std::move(obstacles));
     }
     catch (const std::exception& e)
     {
