@@ -11,7 +11,7 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from ssg_msgs.msg import PlanTransferAction, PlanTransferActionFeedback, ResultCode
-from transfer_goals import check_plan, transfer_goal
+from transfer_goals import check_plan, transfer_goal, wait_done
 
 GOAL = (-0.691947, -0.3995, 0.0)  # the scene's task goal, by r5
 
@@ -33,7 +33,7 @@ class TestTransferPlanner(unittest.TestCase):
     def run_goal(self, g, timeout=60.0):
         c = self.client()
         c.send_goal(g)
-        self.assertTrue(c.wait_for_result(rospy.Duration(timeout)), "no result")
+        self.assertTrue(wait_done(c, timeout), "no result")
         return c.get_state(), c.get_result()
 
     def test_goals_sent_together_are_all_planned(self):
@@ -41,7 +41,7 @@ class TestTransferPlanner(unittest.TestCase):
         for i, c in enumerate(clients):
             c.send_goal(goal(seed=i + 1))
         for c in clients:
-            self.assertTrue(c.wait_for_result(rospy.Duration(90)))
+            self.assertTrue(wait_done(c, 90), "no result")
             self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_goal_status_text())
             res = c.get_result()
             self.assertEqual(res.result.val, ResultCode.SUCCESS, res.message)
@@ -62,11 +62,12 @@ class TestTransferPlanner(unittest.TestCase):
         c = self.client()
         deadline = rospy.Time.now() + rospy.Duration(30)
         while not stages and rospy.Time.now() < deadline:  # the feedback of a first goal shows the connection
-            c.send_goal_and_wait(goal(seed=6), rospy.Duration(60))
+            c.send_goal(goal(seed=6))
+            wait_done(c, 60)
         self.assertTrue(stages, "no feedback")
         c.send_goal(goal(seed=5))
         goal_id = c.gh.comm_state_machine.action_goal.goal_id.id
-        self.assertTrue(c.wait_for_result(rospy.Duration(60)))
+        self.assertTrue(wait_done(c, 60), "no result")
         self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_goal_status_text())
         expected = ["queued", "planning", "arm sequence", "pick by r1/arm", "handoff r1/arm -> r6/arm",
                     "handoff r6/arm -> r5/arm", "place by r5/arm"]

@@ -15,7 +15,7 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from shape_msgs.msg import SolidPrimitive
 from ssg_msgs.msg import Obstacle, ObstacleArray, PlanTransferAction, ResultCode, SharedSpaceGraph
-from transfer_goals import transfer_goal
+from transfer_goals import transfer_goal, wait_done
 
 # The scene's cereal task, every motion by RRT*: RRT* runs for its whole time limit on the
 # leg that must search (the pick in the cereal's clutter), so the plan takes over 30 s.
@@ -107,7 +107,7 @@ class TestBusyTransferPlanner(unittest.TestCase):
         self.assertEqual(long_client.get_state(), GoalStatus.ACTIVE,
                          "the second goal was queued only after the long plan ended")
         queued.cancel_goal()
-        self.assertTrue(queued.wait_for_result(rospy.Duration(60)), "the canceled goal never ended")
+        self.assertTrue(wait_done(queued, 60), "the canceled goal never ended")
         self.assertEqual(queued.get_state(), GoalStatus.PREEMPTED, queued.get_goal_status_text())
         self.assertEqual(queued.get_result().result.val, ResultCode.CANCELED, queued.get_result().message)
         self.assertEqual(long_client.get_state(), GoalStatus.ACTIVE,
@@ -115,7 +115,7 @@ class TestBusyTransferPlanner(unittest.TestCase):
 
         # The long goal, canceled, stops in its search.
         long_client.cancel_goal()
-        self.assertTrue(long_client.wait_for_result(rospy.Duration(20)), "the canceled long goal did not stop")
+        self.assertTrue(wait_done(long_client, 20), "the canceled long goal did not stop")
         self.assertEqual(long_client.get_state(), GoalStatus.PREEMPTED, long_client.get_goal_status_text())
         self.assertEqual(long_client.get_result().result.val, ResultCode.CANCELED, long_client.get_result().message)
 
@@ -127,7 +127,7 @@ class TestBusyTransferPlanner(unittest.TestCase):
     def run_goal(self, goal, graph_version):
         c = self.client()
         c.send_goal(goal)
-        self.assertTrue(c.wait_for_result(rospy.Duration(60)), "no result")
+        self.assertTrue(wait_done(c, 60), "no result")
         result = c.get_result()
         self.assertEqual(result.graph_version, graph_version)
         if result.result.val == ResultCode.GOAL_IN_COLLISION:

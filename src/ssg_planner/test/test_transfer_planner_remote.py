@@ -10,7 +10,7 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from ssg_msgs.msg import PlanTransferAction, ResultCode
-from transfer_goals import check_plan, transfer_goal
+from transfer_goals import check_plan, transfer_goal, wait_done
 
 
 def goal(seed):
@@ -26,7 +26,7 @@ class TestRemoteArmPlanners(unittest.TestCase):
         c = actionlib.SimpleActionClient(action, PlanTransferAction)
         self.assertTrue(c.wait_for_server(rospy.Duration(60)), "no server " + action)
         c.send_goal(g)
-        self.assertTrue(c.wait_for_result(rospy.Duration(timeout)), "no result from " + action)
+        self.assertTrue(wait_done(c, timeout), "no result from " + action)
         return c.get_state(), c.get_result()
 
     def test_remote_legs_equal_local_legs(self):

@@ -1,8 +1,14 @@
-"""PlanTransfer goals for the rostests, and a re-check of the plans they get."""
+"""PlanTransfer goals for the rostests, a wait for their end, and a re-check of the plans
+they get."""
 import math
 
+import rospy
+from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Pose
 from ssg_msgs.msg import PlanTransferGoal
+
+TERMINAL = (GoalStatus.SUCCEEDED, GoalStatus.ABORTED, GoalStatus.PREEMPTED, GoalStatus.RECALLED,
+            GoalStatus.REJECTED)
 
 
 def transfer_goal(obj, xyz, planner="", seed=0, time_limit=2.0):
@@ -16,6 +22,18 @@ def transfer_goal(obj, xyz, planner="", seed=0, time_limit=2.0):
     g.seed = seed
     g.time_limit = time_limit
     return g
+
+
+def wait_done(client, timeout):
+    """Waits up to `timeout` s for the goal of a SimpleActionClient to end, by its status
+    and result. (Its wait_for_result can wait forever for a goal that ends very soon: a
+    transition that comes before send_goal has returned is dropped, the end with it.)"""
+    deadline = rospy.Time.now() + rospy.Duration(timeout)
+    while not rospy.is_shutdown() and rospy.Time.now() < deadline:
+        if client.get_state() in TERMINAL and client.get_result() is not None:
+            return True
+        rospy.sleep(0.01)
+    return False
 
 
 def check_plan(test, plan):
