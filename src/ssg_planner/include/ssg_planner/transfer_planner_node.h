@@ -3,8 +3,9 @@
 /// The integration node: an actionlib server that plans transfers (arm sequence, meet
 /// points, every arm's motion) on the latest D-SSG. Goals that arrive together are
 /// queued and planned one at a time; every goal ends with a status and a result code.
-/// Goals and cancels are answered while a plan runs; a graph or obstacles that arrive
-/// meanwhile (the latest of each) are applied before the next plan. A canceled goal
+/// Goals and cancels are answered while a plan runs; what graphs and obstacles bring
+/// meanwhile (each arm's latest base pose, the latest obstacles) is applied before the
+/// next plan. A canceled goal
 /// ends at once when queued; while planned, at the planner's next check (within its
 /// search, or before its next leg: a leg on a remote arm planner runs to its end), with
 /// code CANCELED.

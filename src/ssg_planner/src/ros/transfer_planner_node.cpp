@@ -78,9 +78,9 @@ void TransferPlannerNode::onCancel(GoalHandle gh)
     }
 }
 
-// Graphs and obstacles are kept (the latest of each) for the worker, which applies them
-// between plans: a callback never waits for a plan, so goals and cancels are answered
-// while one runs.
+// What graphs and obstacles bring is kept (each arm's latest base pose, the latest
+// obstacles) for the worker, which applies it between plans: a callback never waits for
+// a plan, so goals and cancels are answered while one runs.
 void TransferPlannerNode::onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg)
 {
   // Each node's latest good pose is kept: a malformed node never undoes a good one.
