@@ -61,6 +61,7 @@ struct PlanOptions
   /// When set, polled while the planner searches (and by ManipulationPlanner between
   /// legs): true stops the search, and the result is PlanCode::CANCELED.
   std::function<bool()> canceled;
+  bool isCanceled() const { return canceled && canceled(); }
 };
 
 enum class PlanCode

@@ -105,9 +105,8 @@ public:
 
   /// Brings the collision world up to the World as it is now: each robot's base where
   /// the graph has it, the graph's obstacles in place of those it had, the objects where
-  /// the World has them. What a node does
-  /// when the graph or the obstacles change: the same plans as a planner built anew, for
-  /// a small part of the time (see the README).
+  /// the World has them. What a node does when the graph or the obstacles change: the
+  /// same plans as a planner built anew, for a small part of the time (see the README).
   void update();
 
   /// Plans carrying @p object to @p goal (world frame). The collision world is put back
@@ -142,6 +141,8 @@ private:
   void build();
   /// Where scene robot @p r's base is, by the graph (a mobile base may have moved).
   Eigen::Isometry3d basePose(std::size_t r) const;
+  /// The graph's obstacles in the collision world, in place of those it had.
+  void placeObstacles();
   /// Puts the collision world back as built: arms home, objects where the World has
   /// them, the allowed pairs as they were.
   void reset();

@@ -5,10 +5,9 @@
 /// queued and planned one at a time; every goal ends with a status and a result code.
 /// Goals and cancels are answered while a plan runs; what graphs and obstacles bring
 /// meanwhile (each arm's latest base pose, the latest obstacles) is applied before the
-/// next plan. A canceled goal
-/// ends at once when queued; while planned, at the planner's next check (within its
-/// search, or before its next leg: a leg on a remote arm planner runs to its end), with
-/// code CANCELED.
+/// next plan. A canceled goal ends at once when queued; while planned, at the planner's
+/// next check (within its search, or before its next leg: a leg on a remote arm planner
+/// runs to its end), with code CANCELED.
 ///
 /// Parameters (private): scene (required), robots_dir; remote_arm_planners (false): plan
 /// each leg's motion on the arm's planner node (service <arm_planners_ns><arm>/plan_arm_motion,
@@ -68,7 +67,8 @@ private:
   std::unique_ptr<ManipulationPlanner> planner_;  // built at the first goal, updated as the world changes
   std::uint64_t graph_version_ = 0;
   std::string frame_;                   // the graph frame
-  std::map<std::string, int> node_index_;  // graph node index of each arm id
+  // Graph node index of each arm id, for the callbacks (the graph is the worker's).
+  std::map<std::string, int> node_index_;
   bool remote_ = false;
   std::string arm_planners_ns_ = "/";
   std::map<std::size_t, ros::ServiceClient> arm_clients_;

@@ -155,8 +155,7 @@ void ManipulationPlanner::build()
       }
     palm_gap_[a] = std::min(d, 0.3);
   }
-  for (const auto& o : world_.graph().obstacles())
-    collision_->addObstacle(o);
+  placeObstacles();
   for (const auto& o : s.objects)
     collision_->addObject(Obstacle{o.name, o.shape, world_.objectPose(o.name)});
   allowed_ = collision_->allowedSnapshot();
@@ -174,10 +173,15 @@ void ManipulationPlanner::update()
   for (std::size_t r = 0; r < collision_robot_.size(); ++r)
     if (collision_robot_[r] >= 0)
       collision_->setBasePose(collision_robot_[r], basePose(r));
+  placeObstacles();
+  reset();  // (the objects, too)
+}
+
+void ManipulationPlanner::placeObstacles()
+{
   collision_->clearObstacles();
   for (const auto& o : world_.graph().obstacles())
     collision_->addObstacle(o);
-  reset();  // (the objects, too)
 }
 
 TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isometry3d& goal,
@@ -188,11 +192,10 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   tp.object = object;
   tp.t_graph = world_.graphBuildMs();  // the D-SSG the plan uses, built at load and kept up to date
   double t_meet = 0.0, t_motion = 0.0, t_ik = 0.0;
-  const auto canceled = [&] { return opt.motion.canceled && opt.motion.canceled(); };
   auto finish = [&](TaskCode code, std::string message) {
     // A plan stopped by a cancel fails where it was (a leg, or the handoffs it then
     // tried): that is the cancel's doing.
-    if (code != TaskCode::SUCCESS && canceled())
+    if (code != TaskCode::SUCCESS && opt.motion.isCanceled())
     {
       code = TaskCode::CANCELED;
       if (message.find("canceled") == std::string::npos)
@@ -332,7 +335,7 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // With @p straight_known, the one arm's straight move is already known to be free in
   // the world as it is (checked as ArmPlanner::plan checks it): it is only timed.
   auto moveAll = [&](std::vector<Motion>& motions, PlanResult& r, bool straight_known = false) {
-    if (canceled())
+    if (opt.motion.isCanceled())
     {
       r = PlanResult();
       r.code = PlanCode::CANCELED;

@@ -10,6 +10,17 @@
 
 namespace ssg
 {
+namespace
+{
+template <typename GoalHandle>
+void publishStage(GoalHandle& gh, const std::string& stage)
+{
+  ssg_msgs::PlanTransferFeedback fb;
+  fb.stage = stage;
+  gh.publishFeedback(fb);
+}
+}  // namespace
+
 TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh)
 {
   world_.emplace(loadWorld(pnh_));
@@ -46,9 +57,7 @@ TransferPlannerNode::~TransferPlannerNode()
 void TransferPlannerNode::onGoal(GoalHandle gh)
 {
   gh.setAccepted("queued");
-  ssg_msgs::PlanTransferFeedback fb;
-  fb.stage = "queued";
-  gh.publishFeedback(fb);
+  publishStage(gh, "queued");
   {
     std::lock_guard<std::mutex> lock(queue_mutex_);
     queue_.push_back(gh);
@@ -190,9 +199,7 @@ void TransferPlannerNode::work()
 void TransferPlannerNode::plan(GoalHandle gh)
 {
   const auto goal = gh.getGoal();
-  ssg_msgs::PlanTransferFeedback fb;
-  fb.stage = "planning";
-  gh.publishFeedback(fb);
+  publishStage(gh, "planning");
   ssg_msgs::PlanTransferResult r;
   auto reject = [&](int code, const std::string& message) {
     r.result.val = code;
@@ -213,11 +220,7 @@ void TransferPlannerNode::plan(GoalHandle gh)
   o.motion.time_limit = goal->time_limit > 0.0 ? goal->time_limit : 5.0;
   o.motion.seed = goal->seed ? goal->seed : 1;
   o.motion.canceled = [this] { return cancel_active_.load(); };
-  o.progress = [&gh](const std::string& stage) {
-    ssg_msgs::PlanTransferFeedback f;
-    f.stage = stage;
-    gh.publishFeedback(f);
-  };
+  o.progress = [&gh](const std::string& stage) { publishStage(gh, stage); };
 
   if (!planner_)
   {

@@ -357,7 +357,7 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     const ob::PlannerTerminationCondition ptc([&] {
       const double t = elapsed();
       return t >= o.time_limit || (first_of_two && t >= half && !pdef->hasExactSolution()) ||
-             (o.canceled && o.canceled());
+             o.isCanceled();
     });
     solved = planner->solve(ptc) == ob::PlannerStatus::EXACT_SOLUTION;
   }
@@ -385,7 +385,7 @@ const QuietOmpl quiet_ompl;
 /// Why a search for a @p what found none: its cancel, or its time limit.
 std::pair<PlanCode, std::string> searchFailure(const PlanOptions& o, const std::string& what)
 {
-  if (o.canceled && o.canceled())
+  if (o.isCanceled())
     return {PlanCode::CANCELED, "canceled"};
   return {PlanCode::TIMED_OUT, "no " + what + " within " + std::to_string(o.time_limit) + " s"};
 }
