@@ -3,15 +3,13 @@
 dropped); each ends with a status and a result code; bad goals get their own code and
 the server goes on serving."""
 import math
-import threading
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from ssg_msgs.msg import PlanTransferAction, PlanTransferActionFeedback, ResultCode
-from transfer_goals import check_plan, transfer_goal, wait_done
+from ssg_msgs.msg import PlanTransferActionFeedback, ResultCode
+from transfer_goals import check_plan, connect, transfer_goal, wait_done, wait_until
 
 GOAL = (-0.691947, -0.3995, 0.0)  # the scene's task goal, by r5
 
@@ -26,9 +24,7 @@ class TestTransferPlanner(unittest.TestCase):
         rospy.init_node("test_transfer_planner")
 
     def client(self):
-        c = actionlib.SimpleActionClient("plan_transfer", PlanTransferAction)
-        self.assertTrue(c.wait_for_server(rospy.Duration(60)), "no plan_transfer server")
-        return c
+        return connect(self)
 
     def run_goal(self, g, timeout=60.0):
         c = self.client()
@@ -75,9 +71,7 @@ class TestTransferPlanner(unittest.TestCase):
         def ours():
             return [m.feedback.stage for m in stages if m.status.goal_id.id == goal_id]
 
-        deadline = rospy.Time.now() + rospy.Duration(10)
-        while len(ours()) < len(expected) and rospy.Time.now() < deadline:
-            rospy.sleep(0.02)
+        wait_until(lambda: len(ours()) >= len(expected), 10)
         self.assertEqual(ours(), expected)
 
     def test_bad_goals_have_their_own_codes(self):

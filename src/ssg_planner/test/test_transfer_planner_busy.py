@@ -9,13 +9,12 @@ import copy
 import math
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from shape_msgs.msg import SolidPrimitive
-from ssg_msgs.msg import Obstacle, ObstacleArray, PlanTransferAction, ResultCode, SharedSpaceGraph
-from transfer_goals import transfer_goal, wait_done
+from ssg_msgs.msg import Obstacle, ObstacleArray, ResultCode, SharedSpaceGraph
+from transfer_goals import connect, transfer_goal, wait_done, wait_until
 
 # The scene's cereal task, every motion by RRT*: RRT* runs for its whole time limit on the
 # leg that must search (the pick in the cereal's clutter), so the plan takes over 30 s.
@@ -41,9 +40,7 @@ class TestBusyTransferPlanner(unittest.TestCase):
         rospy.init_node("test_transfer_planner_busy")
 
     def client(self):
-        c = actionlib.SimpleActionClient("plan_transfer", PlanTransferAction)
-        self.assertTrue(c.wait_for_server(rospy.Duration(60)), "no plan_transfer server")
-        return c
+        return connect(self)
 
     def wait_until_accepted(self, client, what):
         # (By the goal's status, which the server publishes again and again: a client can
@@ -51,10 +48,12 @@ class TestBusyTransferPlanner(unittest.TestCase):
         self.wait_for(lambda: client.get_state() != GoalStatus.PENDING, what + " was never accepted")
 
     def wait_for(self, condition, what):
-        deadline = rospy.Time.now() + rospy.Duration(30)
-        while not condition() and rospy.Time.now() < deadline:
-            rospy.sleep(0.02)
-        self.assertTrue(condition(), what)
+        self.assertTrue(wait_until(condition, 30), what)
+
+    def expect_canceled(self, client, timeout, what):
+        self.assertTrue(wait_done(client, timeout), what)
+        self.assertEqual(client.get_state(), GoalStatus.PREEMPTED, client.get_goal_status_text())
+        self.assertEqual(client.get_result().result.val, ResultCode.CANCELED, client.get_result().message)
 
     def publisher(self, topic, cls, listeners):
         pub = rospy.Publisher(topic, cls, queue_size=1)
@@ -107,17 +106,13 @@ class TestBusyTransferPlanner(unittest.TestCase):
         self.assertEqual(long_client.get_state(), GoalStatus.ACTIVE,
                          "the second goal was queued only after the long plan ended")
         queued.cancel_goal()
-        self.assertTrue(wait_done(queued, 60), "the canceled goal never ended")
-        self.assertEqual(queued.get_state(), GoalStatus.PREEMPTED, queued.get_goal_status_text())
-        self.assertEqual(queued.get_result().result.val, ResultCode.CANCELED, queued.get_result().message)
+        self.expect_canceled(queued, 60, "the canceled goal never ended")
         self.assertEqual(long_client.get_state(), GoalStatus.ACTIVE,
                          "the cancel was answered only after the long plan ended")
 
         # The long goal, canceled, stops in its search.
         long_client.cancel_goal()
-        self.assertTrue(wait_done(long_client, 20), "the canceled long goal did not stop")
-        self.assertEqual(long_client.get_state(), GoalStatus.PREEMPTED, long_client.get_goal_status_text())
-        self.assertEqual(long_client.get_result().result.val, ResultCode.CANCELED, long_client.get_result().message)
+        self.expect_canceled(long_client, 20, "the canceled long goal did not stop")
 
         # The next goals are planned on what came during the long plan: the crate stands
         # where the pringles go, and the MOVO is out of the cereal's reach.

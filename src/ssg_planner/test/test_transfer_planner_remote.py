@@ -5,12 +5,11 @@ configurations); without its arm planners a goal ends with a code and a message 
 the service."""
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from ssg_msgs.msg import PlanTransferAction, ResultCode
-from transfer_goals import check_plan, transfer_goal, wait_done
+from ssg_msgs.msg import ResultCode
+from transfer_goals import check_plan, connect, transfer_goal, wait_done
 
 
 def goal(seed):
@@ -23,8 +22,7 @@ class TestRemoteArmPlanners(unittest.TestCase):
         rospy.init_node("test_transfer_planner_remote")
 
     def run_goal(self, action, g, timeout=90.0):
-        c = actionlib.SimpleActionClient(action, PlanTransferAction)
-        self.assertTrue(c.wait_for_server(rospy.Duration(60)), "no server " + action)
+        c = connect(self, action)
         c.send_goal(g)
         self.assertTrue(wait_done(c, timeout), "no result from " + action)
         return c.get_state(), c.get_result()

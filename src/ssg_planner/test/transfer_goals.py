@@ -1,11 +1,12 @@
-"""PlanTransfer goals for the rostests, a wait for their end, and a re-check of the plans
-they get."""
+"""PlanTransfer goals for the rostests, a client for them, waits, and a re-check of the
+plans they get."""
 import math
 
+import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Pose
-from ssg_msgs.msg import PlanTransferGoal
+from ssg_msgs.msg import PlanTransferAction, PlanTransferGoal
 
 TERMINAL = (GoalStatus.SUCCEEDED, GoalStatus.ABORTED, GoalStatus.PREEMPTED, GoalStatus.RECALLED,
             GoalStatus.REJECTED)
@@ -24,16 +25,28 @@ def transfer_goal(obj, xyz, planner="", seed=0, time_limit=2.0):
     return g
 
 
+def connect(test, action="plan_transfer"):
+    """A SimpleActionClient of the PlanTransfer server `action`, once that is there."""
+    client = actionlib.SimpleActionClient(action, PlanTransferAction)
+    test.assertTrue(client.wait_for_server(rospy.Duration(60)), "no server " + action)
+    return client
+
+
+def wait_until(condition, timeout):
+    """Polls `condition` until it holds (True) or `timeout` s have passed (False)."""
+    deadline = rospy.Time.now() + rospy.Duration(timeout)
+    while not rospy.is_shutdown() and rospy.Time.now() < deadline:
+        if condition():
+            return True
+        rospy.sleep(0.01)
+    return bool(condition())
+
+
 def wait_done(client, timeout):
     """Waits up to `timeout` s for the goal of a SimpleActionClient to end, by its status
     and result. (Its wait_for_result can wait forever for a goal that ends very soon: a
     transition that comes before send_goal has returned is dropped, the end with it.)"""
-    deadline = rospy.Time.now() + rospy.Duration(timeout)
-    while not rospy.is_shutdown() and rospy.Time.now() < deadline:
-        if client.get_state() in TERMINAL and client.get_result() is not None:
-            return True
-        rospy.sleep(0.01)
-    return False
+    return wait_until(lambda: client.get_state() in TERMINAL and client.get_result() is not None, timeout)
 
 
 def check_plan(test, plan):
