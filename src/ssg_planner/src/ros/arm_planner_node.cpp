@@ -23,8 +23,8 @@ ArmPlannerNode::ArmPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh
     }
   if (!found)
     throw std::runtime_error("parameter ~arm: the scene has no arm '" + arm_id_ + "'");
-  graph_sub_ = nh_.subscribe("/graph", 1, &ArmPlannerNode::onGraph, this);
-  obstacle_sub_ = nh_.subscribe("/obstacles", 1, &ArmPlannerNode::onObstacles, this);
+  graph_sub_ = nh_.subscribe("/graph", WORLD_QUEUE, &ArmPlannerNode::onGraph, this);
+  obstacle_sub_ = nh_.subscribe("/obstacles", WORLD_QUEUE, &ArmPlannerNode::onObstacles, this);
   joint_sub_ = nh_.subscribe("/joint_states", 10, &ArmPlannerNode::onJointStates, this);
   service_ = nh_.advertiseService("plan_arm_motion", &ArmPlannerNode::onPlan, this);
   ROS_INFO("arm_planner: arm %s of scene '%s' on %s", arm_id_.c_str(), world_->scene().name.c_str(),

@@ -40,7 +40,7 @@ DssgNode::DssgNode(ros::NodeHandle nh, ros::NodeHandle pnh)
 
   graph_pub_ = nh_.advertise<ssg_msgs::SharedSpaceGraph>("graph", 1, true);
   marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("graph_markers", 1, true);
-  obstacle_sub_ = nh_.subscribe("obstacles", 1, &DssgNode::onObstacles, this);
+  obstacle_sub_ = nh_.subscribe("obstacles", WORLD_QUEUE, &DssgNode::onObstacles, this);
   sequence_srv_ = nh_.advertiseService("get_arm_sequence", &DssgNode::onGetArmSequence, this);
 
   GraphChanges initial;

@@ -32,8 +32,8 @@ TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh
   pnh_.param("arm_planners_ns", arm_planners_ns_, std::string("/"));
   if (arm_planners_ns_.empty() || arm_planners_ns_.back() != '/')
     arm_planners_ns_ += "/";
-  graph_sub_ = nh_.subscribe("graph", 1, &TransferPlannerNode::onGraph, this);
-  obstacle_sub_ = nh_.subscribe("obstacles", 1, &TransferPlannerNode::onObstacles, this);
+  graph_sub_ = nh_.subscribe("graph", WORLD_QUEUE, &TransferPlannerNode::onGraph, this);
+  obstacle_sub_ = nh_.subscribe("obstacles", WORLD_QUEUE, &TransferPlannerNode::onObstacles, this);
   worker_ = std::thread([this] { work(); });
   server_ = std::make_unique<Server>(nh_, "plan_transfer", [this](GoalHandle gh) { onGoal(gh); },
                                      [this](GoalHandle gh) { onCancel(gh); }, false);
