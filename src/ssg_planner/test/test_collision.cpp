@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <limits>
 #include <random>
 #include <tuple>
 
@@ -282,6 +283,62 @@ TEST_F(MovoScene, SweepChannelsCertifyTheMovesTheyClear)
   }
   EXPECT_GT(moves, 100);
   EXPECT_GT(longer, moves / 4);  // the channels matter: a close pair that hardly moves no longer bounds all
+}
+
+TEST_F(MovoScene, ArmQueriesMissNothingNearAmongMany)
+{
+  // Two hundred small balls about the MOVO, near each arm and out of its reach. An
+  // arm's queries look only through what lies within reach of its bounding box (the
+  // held can included); they must find what a world without the balls finds, and each
+  // ball as the per-object distance (which looks at every part of the arm) does.
+  ssg::CollisionWorld bare;
+  int br = -1, bl = -1;
+  populate(bare, br, bl);
+  std::uniform_real_distribution<double> off(-1.2, 1.2), radius(0.02, 0.04);
+  const Eigen::Vector3d c = 0.5 * (world.armBase(l).translation() + world.armBase(r).translation());
+  std::vector<std::string> ids;
+  for (int k = 0; k < 200; ++k)
+  {
+    ids.push_back("ball" + std::to_string(k));
+    world.addObject(sphere(ids.back(), c + Eigen::Vector3d(off(rng), off(rng), off(rng)), radius(rng)));
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  int touching = 0, by_ball = 0;
+  for (int n = 0; n < 800; ++n)
+  {
+    const int a = n % 2 ? l : r;
+    const auto ql = randomQ(l), qr = randomQ(r);
+    for (auto* w : {&world, &bare})
+    {
+      w->setConfiguration(l, ql);
+      w->setConfiguration(r, qr);
+    }
+    const auto& q = a == l ? ql : qr;
+    double ball = inf;
+    for (const auto& id : ids)
+      ball = std::min(ball, world.objectDistance(a, id));
+    if (ball <= 0.0)
+    {
+      EXPECT_TRUE(world.inCollision(a, q)) << "sample " << n;
+      ++touching;
+      continue;
+    }
+    EXPECT_EQ(world.inCollision(a, q), bare.inCollision(a, q)) << "sample " << n;
+    // Caps near the distances found, where a query that looked too short a way would
+    // miss the ball that is nearest.
+    for (const double cap : {0.03, 0.06, 0.1, 0.3, inf})
+    {
+      const double rest = bare.clearance(a, q, cap);
+      EXPECT_NEAR(world.clearance(a, q, cap), std::min(rest, ball), 1e-9) << "sample " << n << ", cap " << cap;
+      if (cap < inf)
+      {
+        EXPECT_LE(world.clearanceBound(a, q, cap), std::min({cap, rest, ball}) + 1e-9) << "sample " << n;
+      }
+      by_ball += ball < std::min(cap, rest);
+    }
+  }
+  EXPECT_GT(touching, 80);
+  EXPECT_GT(by_ball, 80);  // a ball is what is nearest, often
 }
 
 TEST_F(MovoScene, SweepRadiiBoundHowFarTheArmMoves)

@@ -380,6 +380,14 @@ struct CollisionWorld::Impl
   std::size_t acm_n = 0;
   mutable std::size_t checks = 0;
   mutable std::vector<Eigen::Isometry3d> frames;  // scratch: segment frames
+  /// What lies within reach of one arm's box: the obstacles, objects and octree, the
+  /// robots with a body, the other arms (indices).
+  struct Near
+  {
+    std::vector<const Element*> statics;
+    std::vector<std::size_t> robots, arms;
+  };
+  mutable Near near_scratch;  // nearArm's
   static constexpr int kWorld = -2;                // a channel piece: everything but the arm
 
   void allowPair(int a, int b, bool on)
@@ -775,31 +783,73 @@ struct CollisionWorld::Impl
 
   /// Calls @p visit(element) for everything but arm @p a's own elements whose group's
   /// bounding box lies within @p reach of [lo, hi] (a robot's body, an arm; the
-  /// obstacles, objects and octree are visited each). Stops when visit returns true.
+  /// obstacles, objects and octree are visited each); with @p near, only among what it
+  /// holds. Stops when visit returns true.
   template <class F>
-  bool forEachOther(int a, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const double& reach, F&& visit) const
+  bool forEachOther(int a, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const double& reach, F&& visit,
+                    const Near* near = nullptr) const
   {
-    for (const Element* e : statics)
+    for (const Element* e : near ? near->statics : statics)
       if (visit(*e))
         return true;
-    for (const auto& r : robots)
-      if (!r.body.empty() && boxDistance2(lo, hi, r.lo, r.hi) <= reach * reach)
+    const auto robot = [&](const Robot& r) {
+      if (boxDistance2(lo, hi, r.lo, r.hi) <= reach * reach)
         for (const auto& e : r.body)
           if (visit(*e))
             return true;
-    for (std::size_t i = 0; i < arms.size(); ++i)
-    {
-      if (static_cast<int>(i) == a || boxDistance2(lo, hi, arms[i].lo, arms[i].hi) > reach * reach)
-        continue;
-      for (const auto& g : arms[i].groups)
+      return false;
+    };
+    const auto arm = [&](const Arm& other) {
+      if (boxDistance2(lo, hi, other.lo, other.hi) > reach * reach)
+        return false;
+      for (const auto& g : other.groups)
         if (boxDistance2(lo, hi, g.lo, g.hi) <= reach * reach)
           for (std::size_t k = g.begin; k < g.end; ++k)
-            if (visit(*arms[i].elements[k]))
+            if (visit(*other.elements[k]))
               return true;
-      if (arms[i].held && visit(*arms[i].held))
-        return true;
+      return other.held && visit(*other.held);
+    };
+    if (near)
+    {
+      for (const std::size_t r : near->robots)
+        if (robot(robots[r]))
+          return true;
+      for (const std::size_t i : near->arms)
+        if (arm(arms[i]))
+          return true;
+      return false;
     }
+    for (const auto& r : robots)
+      if (!r.body.empty() && robot(r))
+        return true;
+    for (std::size_t i = 0; i < arms.size(); ++i)
+      if (static_cast<int>(i) != a && arm(arms[i]))
+        return true;
     return false;
+  }
+
+  /// What lies within @p reach of arm @p a's box (its held object included), in a
+  /// scratch set valid until the next call: the arm's parts need look through these
+  /// only (on the fenced rows, most fences and arms are out of reach of any one arm).
+  const Near* nearArm(int a, double reach) const
+  {
+    const Arm& arm = arms[static_cast<std::size_t>(a)];
+    const auto within = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+      return boxDistance2(arm.lo, arm.hi, lo, hi) <= reach * reach;
+    };
+    near_scratch.statics.clear();
+    near_scratch.robots.clear();
+    near_scratch.arms.clear();
+    for (const Element* e : statics)
+      if (within(e->lo, e->hi))
+        near_scratch.statics.push_back(e);
+    for (std::size_t r = 0; r < robots.size(); ++r)
+      if (!robots[r].body.empty() && within(robots[r].lo, robots[r].hi))
+        near_scratch.robots.push_back(r);
+    for (std::size_t i = 0; i < arms.size(); ++i)
+      if (static_cast<int>(i) != a && within(arms[i].lo, arms[i].hi))
+        near_scratch.arms.push_back(i);
+    return &near_scratch;
   }
 
   /// Arm @p a (already posed) against the rest and itself: false when something it may
@@ -832,8 +882,12 @@ struct CollisionWorld::Impl
       return false;
     };
     auto slot = [&](int channel) -> double& { return best[channels ? channel : 0]; };
+    double reach = channels ? 0.0 : best[0];  // the farthest any slot looks
+    for (std::size_t k = 0; channels && k < arm.channel_parts.size(); ++k)
+      reach = std::max(reach, best[k]);
+    const Near* around = nearArm(a, reach);
     auto own = [&](const Element& x, double& b) {
-      return forEachOther(a, x.lo, x.hi, b, [&](const Element& y) { return pair(x, y, b); });
+      return forEachOther(a, x.lo, x.hi, b, [&](const Element& y) { return pair(x, y, b); }, around);
     };
     // A segment's elements share a channel: their group's box is tested first.
     for (const auto& g : arm.groups)
@@ -852,7 +906,7 @@ struct CollisionWorld::Impl
               if (pair(*arm.elements[k], y, b))
                 return true;
             return false;
-          }))
+          }, around))
         return false;
     }
     const int held_piece = arm.heldPiece();
@@ -1403,11 +1457,15 @@ double CollisionWorld::clearance(int a, const std::vector<double>& q, double cap
   Impl::Arm& arm = w.arms.at(a);
   w.pose(arm, q);
   double best = cap;
+  const auto* around = w.nearArm(a, cap);
   auto own = [&](const Impl::Element& x) {
-    w.forEachOther(a, x.lo, x.hi, best, [&](const Impl::Element& y) {
-      best = w.distance(x, y, best);
-      return best <= 0.0;
-    });
+    w.forEachOther(
+        a, x.lo, x.hi, best,
+        [&](const Impl::Element& y) {
+          best = w.distance(x, y, best);
+          return best <= 0.0;
+        },
+        around);
   };
   forEachPart(arm, own);
   if (arm.held)
