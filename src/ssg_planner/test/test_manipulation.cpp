@@ -249,6 +249,26 @@ void expectBoxHeldInFrontOfThePalm(const ssg::ManipulationPlanner& planner, cons
 }
 }  // namespace
 
+TEST(MeetPoints, EquallyClearCandidatesNearTheReceiverComeFirst)
+{
+  // An empty world: every candidate is as clear as the others (the cap).
+  const ssg::CollisionWorld world;
+  const Eigen::Vector3d a(0, 0, 1), b(1, 0, 1), centre(0.5, 0, 1);
+  const auto plain = ssg::meetPointCandidates(world, a, 0.8, b, 0.8, 200);
+  ASSERT_GT(plain.size(), 100u);
+  EXPECT_LT((plain[0] - centre).norm(), 1e-9);  // the graph's candidate first
+  const Eigen::Vector3d receiver(0.8, 0.3, 0.6);  // off the disc, beside and below its centre
+  const auto toward = ssg::meetPointCandidates(world, a, 0.8, b, 0.8, 200, false, &receiver);
+  ASSERT_EQ(toward.size(), plain.size());
+  EXPECT_LT((toward[0] - centre).norm(), 1e-9);
+  // In order of the way from the centre to the point and on to the receiver's gripper.
+  const auto way = [&](const Eigen::Vector3d& p) { return (p - centre).norm() + (p - receiver).norm(); };
+  for (std::size_t i = 1; i < toward.size(); ++i)
+    EXPECT_LE(way(toward[i - 1]), way(toward[i]) + 1e-9) << "candidate " << i;
+  EXPECT_GT(toward[1].y(), 0.0);  // the next one leans towards the receiver
+  EXPECT_LT(toward[1].z(), 1.0);
+}
+
 TEST(Manipulation, MovoHandoffOverOneHundredSeeds)
 {
   const ssg::World world = load("movo_two_tables");

@@ -129,7 +129,8 @@ std::string Handoff::why() const
 }
 
 std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, const Eigen::Vector3d& ca, double ra,
-                                                 const Eigen::Vector3d& cb, double rb, int count, bool in_plane)
+                                                 const Eigen::Vector3d& cb, double rb, int count, bool in_plane,
+                                                 const Eigen::Vector3d* toward)
 {
   const Eigen::Vector3d delta = cb - ca;
   const double d = delta.norm();
@@ -156,7 +157,8 @@ std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, co
   constexpr double CAP = 0.15;  // beyond this, clearance is not worth a longer reach
   std::vector<std::pair<double, double>> score;
   for (const auto& p : points)
-    score.emplace_back(std::round(world.pointClearance(p, CAP) * 100.0) / 100.0, (p - c).norm());
+    score.emplace_back(std::round(world.pointClearance(p, CAP) * 100.0) / 100.0,
+                       (p - c).norm() + (toward ? (p - *toward).norm() : 0.0));
   std::vector<std::size_t> order(points.size());
   for (std::size_t i = 0; i < order.size(); ++i)
     order[i] = i;
