@@ -267,6 +267,12 @@ TEST(MeetPoints, EquallyClearCandidatesNearTheReceiverComeFirst)
     EXPECT_LE(way(toward[i - 1]), way(toward[i]) + 1e-9) << "candidate " << i;
   EXPECT_GT(toward[1].y(), 0.0);  // the next one leans towards the receiver
   EXPECT_LT(toward[1].z(), 1.0);
+  // The centre weighed 0 (planar arms): nearest the receiver's gripper first.
+  const auto nearest = ssg::meetPointCandidates(world, a, 0.8, b, 0.8, 200, false, &receiver, 0.0);
+  ASSERT_EQ(nearest.size(), plain.size());
+  EXPECT_GT((nearest[0] - centre).norm(), 0.1);
+  for (std::size_t i = 1; i < nearest.size(); ++i)
+    EXPECT_LE((nearest[i - 1] - receiver).norm(), (nearest[i] - receiver).norm() + 1e-9) << "candidate " << i;
 }
 
 TEST(Manipulation, MovoHandoffOverOneHundredSeeds)

@@ -70,14 +70,15 @@ struct Handoff
 
 /// Candidate points in the shared region of two reach spheres, best first: the
 /// intersection circle's disc, sampled, ordered by clearance in @p world (capped) and
-/// then by nearness to the disc's centre (the graph's candidate), plus nearness to
-/// @p toward when given (the receiver's tool point: its way to the handoff is then
-/// short, where the giver carries the object anyway). With @p in_plane, only the points
-/// of the disc in the horizontal plane of the two centres (for planar arms).
+/// then by nearness to the disc's centre (the graph's candidate; its distance weighed by
+/// @p centre_weight), plus nearness to @p toward when given (the receiver's tool point:
+/// its way to the handoff is then short, where the giver carries the object anyway).
+/// With @p in_plane, only the points of the disc in the horizontal plane of the two
+/// centres (for planar arms).
 std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, const Eigen::Vector3d& center_a,
                                                  double radius_a, const Eigen::Vector3d& center_b, double radius_b,
                                                  int count, bool in_plane = false,
-                                                 const Eigen::Vector3d* toward = nullptr);
+                                                 const Eigen::Vector3d* toward = nullptr, double centre_weight = 1.0);
 
 /// Solves the handoff between @p giver and @p receiver, each starting from its
 /// configuration in @p world, trying @p candidates in order. Each arm is checked

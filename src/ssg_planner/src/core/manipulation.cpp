@@ -693,13 +693,18 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       ho.receiver_in_giver = giver_in_object.inverse() * toolInObject(b, -s, -sigma, -dir);
     }
     allowGripper(b, true);
-    // Of the candidates as clear as each other, those nearer the receiver's gripper first:
-    // over 50 seeds, the cereal planned in 7.8 ms instead of 10.1 and ran 47.7 s instead of
-    // 53.0, pack_soup 6.3 ms instead of 7.2 (45.1 s instead of 48.9), the planar six-arm
-    // case ran 26.5 s instead of 31.2; the MOVO handoff as before.
+    // Of the candidates as clear as each other, those nearer the disc's centre and the
+    // receiver's gripper first: over 50 seeds, the cereal planned in 7.8 ms instead of
+    // 10.1 and ran 47.7 s instead of 53.0, pack_soup 6.3 ms instead of 7.2 (45.1 s instead
+    // of 48.9), the planar six-arm case ran 26.5 s instead of 31.2; the MOVO handoff as
+    // before. Planar arms, nearest the receiver's gripper alone: the rows of planar arms
+    // planned 3.8 times faster (8 arms: 1.21 ms instead of 4.58, 20 seeds), the planar
+    // scenes as fast or faster; spatial arms did worse so (the fenced rows of 5 to 8 arms
+    // took twice as long at the 95th percentile).
     const Eigen::Vector3d receiver_tool = cw.toolPose(cb, cw.configuration(cb)).translation();
+    const bool in_plane = planar(a) && planar(b);
     const auto candidates = meetPointCandidates(cw, na.center, na.arm.sphere.radius, nb.center, nb.arm.sphere.radius,
-                                                ho.candidates, planar(a) && planar(b), &receiver_tool);
+                                                ho.candidates, in_plane, &receiver_tool, in_plane ? 0.0 : 1.0);
     if (planar(a) || planar(b))
       ho.position_tolerance = 5e-3;
     // The receiver takes the object with a straight approach, from `pre` (its gripper

@@ -130,7 +130,7 @@ std::string Handoff::why() const
 
 std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, const Eigen::Vector3d& ca, double ra,
                                                  const Eigen::Vector3d& cb, double rb, int count, bool in_plane,
-                                                 const Eigen::Vector3d* toward)
+                                                 const Eigen::Vector3d* toward, double centre_weight)
 {
   const Eigen::Vector3d delta = cb - ca;
   const double d = delta.norm();
@@ -158,7 +158,7 @@ std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, co
   std::vector<std::pair<double, double>> score;
   for (const auto& p : points)
     score.emplace_back(std::round(world.pointClearance(p, CAP) * 100.0) / 100.0,
-                       (p - c).norm() + (toward ? (p - *toward).norm() : 0.0));
+                       centre_weight * (p - c).norm() + (toward ? (p - *toward).norm() : 0.0));
   std::vector<std::size_t> order(points.size());
   for (std::size_t i = 0; i < order.size(); ++i)
     order[i] = i;
