@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Plots bench_plan's CSV: median planning time against the number of arms, one panel per
-family of rows (planar chains, fenced FANUC rows), SSG and the centralised baseline side
+family of rows (planar chains, fenced FANUC rows), SSG and the centralised baselines side
 by side (log scale), at the run's time limit per motion (its first row's); and, when the
 fenced rows ran at more than one time limit, their success against the number of arms at
 each."""
@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 FAMILIES = (("chain_", "planar 3-DOF arms in a row, free space"),
             ("fenced_row_", "FANUC arms in a row, fenced, handing through windows"))
-PLANNERS = (("ssg", "o-"), ("centralized", "s--"), ("centralized-discrete", "^:"))
+PLANNERS = (("ssg", "o-"), ("centralized", "s--"), ("centralized-discrete", "^:"), ("centralized-sampled", "d-."))
 FENCED = "fenced_row_"
 
 
@@ -38,7 +38,8 @@ def time_panel(ax, label, rows):
 def success_panel(ax, rows, limits):
     # Colour and marker by planner, line and marker size by time limit (largest first), so
     # that lines which coincide still show their markers nested.
-    colours = {"ssg": "tab:blue", "centralized": "tab:orange", "centralized-discrete": "tab:green"}
+    colours = {"ssg": "tab:blue", "centralized": "tab:orange", "centralized-discrete": "tab:green",
+               "centralized-sampled": "tab:red"}
     lines = ("-", "--", ":", "-.")
     for planner, style in PLANNERS:
         for k, limit in enumerate(limits):

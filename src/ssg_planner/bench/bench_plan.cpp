@@ -5,14 +5,16 @@
 // sequence's arms, giver and receiver moving to each handoff together; the same
 // certified motion checks as SSG) runs side by side on the same seeds; with --discrete
 // also the same baseline with OMPL's discrete motion checks (every 0.005 rad), as it
-// is usually set up. Rows of arms, object at one end, goal at the other: --chains MAX,
-// 2..MAX planar 3-DOF arms (links 0.3 0.3 0.15 m, 0.9 m apart, free space);
+// is usually set up; with --sampled K also the certified baseline with handoffs it draws
+// itself (sampleHandoff, the least travel of K), not the graph's. Rows of arms, object
+// at one end, goal at the other: --chains MAX, 2..MAX planar 3-DOF arms (links 0.3 0.3
+// 0.15 m, 0.9 m apart, free space);
 // --fenced-rows MAX, 2..MAX FANUC LR Mate 200iC on pedestals 1.1 m apart, facing in
 // turn, with a fence between neighbours and a 0.5 x 0.5 m window in it to hand through
 // (the discrete baseline is left out there: it takes minutes).
 // Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX] [--fenced-rows MAX]
 //                   [--chain-seeds N] [--robots-dir DIR] [--csv OUT.csv] [--legs] [--discrete]
-//                   [--voxels RES] [--fenced-time-limits T1,T2,...]
+//                   [--voxels RES] [--fenced-time-limits T1,T2,...] [--sampled K]
 //                   SCENE.yaml...
 // --fenced-time-limits: the fenced rows again at each of these time limits per motion
 // (success when planning time is short, as for replanning), each in its own table.
@@ -69,7 +71,7 @@ struct Tuning
 
 /// With @p voxels > 0, the scene's obstacles as voxels of that size.
 Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool centralized,
-          bool discrete = false, double voxels = 0.0)
+          bool discrete = false, double voxels = 0.0, int sampled = 0)
 {
   ssg::ManipulationPlanner planner(world);
   if (voxels > 0.0)
@@ -82,6 +84,7 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
     o.motion.seed = static_cast<std::uint64_t>(s);
     o.motion.time_limit = time_limit;
     o.centralized = centralized;
+    o.sampled_handoffs = sampled;
     o.motion.swept_checks = !discrete;
     if (tuning.clearance_cap > 0.0)
       o.motion.clearance_cap = tuning.clearance_cap;
@@ -234,9 +237,11 @@ void breakdown(const std::string& scene, const std::string& task, const Stats& s
 }
 
 /// Rows of 2..@p max arms made by @p scene (n -> scene text), written to a temporary
-/// directory: SSG and the baseline on each (the discrete baseline with @p discrete).
+/// directory: SSG and the baseline on each (the discrete baseline with @p discrete, the
+/// sampled one with @p sampled > 0).
 void rows(const std::string& family, const std::function<std::string(int)>& scene, int max, int seeds,
-          double time_limit, bool baseline, bool discrete, const std::string& robots_dir, std::FILE* csv)
+          double time_limit, bool baseline, bool discrete, int sampled, const std::string& robots_dir,
+          std::FILE* csv)
 {
   const auto dir = std::filesystem::temp_directory_path() / "ssg_bench_rows";
   std::filesystem::create_directories(dir);
@@ -255,6 +260,9 @@ void rows(const std::string& family, const std::function<std::string(int)>& scen
     if (discrete)
       row(world.scene().name, task.name, "centralized-discrete", run(world, task, seeds, time_limit, true, true),
           csv, n, time_limit);
+    if (sampled > 0)
+      row(world.scene().name, task.name, "centralized-sampled",
+          run(world, task, seeds, time_limit, true, false, 0.0, sampled), csv, n, time_limit);
   }
 }
 }  // namespace
@@ -276,7 +284,7 @@ int main(int argc, char** argv)
 
 int benchMain(int argc, char** argv)
 {
-  int seeds = 50, chains = 0, fenced_rows = 0, chain_seeds = 10;
+  int seeds = 50, chains = 0, fenced_rows = 0, chain_seeds = 10, sampled = 0;
   bool legs = false, baseline = true, discrete = false;
   double time_limit = 5.0, voxels = 0.0;
   std::vector<double> fenced_time_limits;
@@ -303,6 +311,8 @@ int benchMain(int argc, char** argv)
       baseline = false;
     else if (a == "--discrete")
       discrete = true;
+    else if (a == "--sampled" && i + 1 < argc)
+      sampled = std::stoi(argv[++i]);
     else if (a == "--cap" && i + 1 < argc)
       tuning.clearance_cap = std::stod(argv[++i]);
     else if (a == "--range" && i + 1 < argc)
@@ -346,6 +356,9 @@ int benchMain(int argc, char** argv)
         if (discrete)
           row(world.scene().name, task.name, "centralized-discrete",
               run(world, task, seeds, time_limit, true, true), csv, arms, time_limit);
+        if (sampled > 0)
+          row(world.scene().name, task.name, "centralized-sampled",
+              run(world, task, seeds, time_limit, true, false, 0.0, sampled), csv, arms, time_limit);
       }
       if (legs)
         breakdown(world.scene().name, task.name, st);
@@ -363,14 +376,15 @@ int benchMain(int argc, char** argv)
       }
     }
   }
-  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, robots_dir, csv);
-  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, robots_dir,
-       csv);
+  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, sampled, robots_dir, csv);
+  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, sampled,
+       robots_dir, csv);
   for (double t : fenced_time_limits)
   {
     std::printf("\n");
     header(t);
-    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, robots_dir, csv);
+    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, sampled, robots_dir,
+         csv);
   }
   if (!scenes.empty())
   {

@@ -247,6 +247,61 @@ void expectBoxHeldInFrontOfThePalm(const ssg::ManipulationPlanner& planner, cons
     EXPECT_GE(ahead - half_depth, -planner.palmGap(arm) - 1e-3) << leg.purpose;
   }
 }
+/// A centralised plan's one handoff: the giver and the receiver move to it in one
+/// composite motion (one start, one clock), replayed together point by point and
+/// halfway between, touching nothing they may not; at the end the object is at the
+/// meet point.
+void expectCompositeHandoff(const ssg::World& world, const ssg::TaskPlan& tp)
+{
+  const ssg::Leg *give = nullptr, *take = nullptr;
+  for (const auto& leg : tp.legs)
+  {
+    if (leg.purpose == "to meet point")
+      give = &leg;
+    if (leg.purpose == "receive")
+      take = &leg;
+  }
+  ASSERT_TRUE(give && take);
+  // One composite motion: one start, one clock.
+  EXPECT_EQ(give->start_time, take->start_time);
+  ASSERT_EQ(give->trajectory.t, take->trajectory.t);
+  // Replayed together, point by point and halfway between, the two arms (the giver
+  // holding the object) touch nothing they may not; at the end the object is at the
+  // meet point.
+  ssg::ManipulationPlanner replay(world);
+  ssg::CollisionWorld& cw = replay.collisionWorld();
+  const int ga = replay.collisionArm(give->arm), ta = replay.collisionArm(take->arm);
+  cw.removeObject(tp.object);
+  cw.attach(ga, tp.object, world.scene().object(tp.object)->shape, give->grasp);
+  for (const auto& g : cw.gripperOwners(ga))
+    cw.allow(g, "object/" + tp.object);
+  cw.allowGrippers(ga, ta);
+  for (const auto& g : cw.gripperOwners(ta))
+    cw.allow(g, "object/" + tp.object);  // the receiver closes on it at the end
+  const auto& qa = give->trajectory.q;
+  const auto& qb = take->trajectory.q;
+  for (std::size_t k = 0; k < qa.size(); ++k)
+    for (const double f : {0.0, 0.5})
+    {
+      if (k + 1 == qa.size() && f > 0.0)
+        continue;
+      auto mix = [&](const std::vector<std::vector<double>>& q) {
+        auto x = q[k];
+        if (f > 0.0)
+          for (std::size_t j = 0; j < x.size(); ++j)
+            x[j] += f * (q[k + 1][j] - q[k][j]);
+        return x;
+      };
+      cw.setConfiguration(ga, mix(qa));
+      cw.setConfiguration(ta, mix(qb));
+      ASSERT_FALSE(cw.inCollision(ga, cw.configuration(ga))) << "point " << k << " + " << f;
+      ASSERT_FALSE(cw.inCollision(ta, cw.configuration(ta))) << "point " << k << " + " << f;
+    }
+  ASSERT_EQ(tp.meet_points.size(), 1u);
+  const Eigen::Isometry3d object = cw.toolPose(ga, qa.back()) * give->grasp;
+  EXPECT_LT((object.translation() - tp.meet_points[0]).norm(), 0.01);
+}
+
 }  // namespace
 
 TEST(MeetPoints, EquallyClearCandidatesNearTheReceiverComeFirst)
@@ -351,54 +406,78 @@ TEST(Manipulation, CentralizedBaselineMovesGiverAndReceiverTogether)
     o.centralized = true;
     const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
     ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
-    const ssg::Leg *give = nullptr, *take = nullptr;
-    for (const auto& leg : tp.legs)
-    {
-      if (leg.purpose == "to meet point")
-        give = &leg;
-      if (leg.purpose == "receive")
-        take = &leg;
-    }
-    ASSERT_TRUE(give && take);
-    // One composite motion: one start, one clock.
-    EXPECT_EQ(give->start_time, take->start_time);
-    ASSERT_EQ(give->trajectory.t, take->trajectory.t);
-    // Replayed together, point by point and halfway between, the two arms (the giver
-    // holding the object) touch nothing they may not; at the end the object is at the
-    // meet point.
-    ssg::ManipulationPlanner replay(world);
-    ssg::CollisionWorld& cw = replay.collisionWorld();
-    const int ga = replay.collisionArm(give->arm), ta = replay.collisionArm(take->arm);
-    cw.removeObject(tp.object);
-    cw.attach(ga, tp.object, world.scene().object(tp.object)->shape, give->grasp);
-    for (const auto& g : cw.gripperOwners(ga))
-      cw.allow(g, "object/" + tp.object);
-    cw.allowGrippers(ga, ta);
-    for (const auto& g : cw.gripperOwners(ta))
-      cw.allow(g, "object/" + tp.object);  // the receiver closes on it at the end
-    const auto& qa = give->trajectory.q;
-    const auto& qb = take->trajectory.q;
-    for (std::size_t k = 0; k < qa.size(); ++k)
-      for (const double f : {0.0, 0.5})
-      {
-        if (k + 1 == qa.size() && f > 0.0)
-          continue;
-        auto mix = [&](const std::vector<std::vector<double>>& q) {
-          auto x = q[k];
-          if (f > 0.0)
-            for (std::size_t j = 0; j < x.size(); ++j)
-              x[j] += f * (q[k + 1][j] - q[k][j]);
-          return x;
-        };
-        cw.setConfiguration(ga, mix(qa));
-        cw.setConfiguration(ta, mix(qb));
-        ASSERT_FALSE(cw.inCollision(ga, cw.configuration(ga))) << "point " << k << " + " << f;
-        ASSERT_FALSE(cw.inCollision(ta, cw.configuration(ta))) << "point " << k << " + " << f;
-      }
-    ASSERT_EQ(tp.meet_points.size(), 1u);
-    const Eigen::Isometry3d object = cw.toolPose(ga, qa.back()) * give->grasp;
-    EXPECT_LT((object.translation() - tp.meet_points[0]).norm(), 0.01);
+    expectCompositeHandoff(world, tp);
   }
+}
+
+TEST(Manipulation, SampledBaselineFindsItsOwnHandoff)
+{
+  // The baseline without the graph's meet points draws its handoffs: sound composite
+  // motions to them, each handoff elsewhere than SSG's (drawn, not the graph's
+  // candidate), found in the meet-point stage.
+  const ssg::World world = load("movo_two_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  int elsewhere = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    o.motion.time_limit = 5.0;
+    const ssg::TaskPlan ssg_plan = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(ssg_plan.ok()) << ssg_plan.message;
+    o.centralized = true;
+    o.sampled_handoffs = 1;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    expectCompositeHandoff(world, tp);
+    ASSERT_EQ(tp.meet_points.size(), 1u);
+    elsewhere += (tp.meet_points[0] - ssg_plan.meet_points.at(0)).norm() > 0.05;
+    EXPECT_GT(tp.t_meet_points, 0.0);
+  }
+  EXPECT_GE(elsewhere, 4);
+}
+
+TEST(MeetPoints, DrawnHandoffsHoldTheRelativeTransform)
+{
+  const ssg::World world = load("movo_two_tables");
+  ssg::ManipulationPlanner planner(world);
+  ssg::CollisionWorld& cw = planner.collisionWorld();
+  const int giver = planner.collisionArm(0), receiver = planner.collisionArm(1);
+  ssg::HandoffOptions o;
+  o.receiver_in_giver = Eigen::Translation3d(0, 0, 0.12) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY());
+  const std::vector<double> qa0 = cw.configuration(giver), qb0 = cw.configuration(receiver);
+  const ssg::Handoff h = ssg::sampleHandoff(cw, giver, receiver, o, 3, 5000);
+  ASSERT_TRUE(h.ok) << h.why();
+  ASSERT_EQ(h.solutions.size(), 3u);
+  EXPECT_EQ(cw.configuration(giver), qa0);  // the arms put back
+  EXPECT_EQ(cw.configuration(receiver), qb0);
+  for (std::size_t i = 0; i < h.solutions.size(); ++i)
+  {
+    const auto& sol = h.solutions[i];
+    if (i > 0)
+    {
+      EXPECT_LE(h.solutions[i - 1].travel, sol.travel);  // least travel first
+    }
+    const Eigen::Isometry3d want = cw.toolPose(giver, sol.giver_q) * o.receiver_in_giver;
+    const Eigen::Isometry3d got = cw.toolPose(receiver, sol.receiver_q);
+    EXPECT_LT((want.translation() - got.translation()).norm(), o.position_tolerance + 1e-9);
+    EXPECT_LT(Eigen::AngleAxisd(want.linear().transpose() * got.linear()).angle(), o.angle_tolerance + 1e-9);
+    EXPECT_GE(sol.clearance, o.min_clearance);
+    const auto hands = cw.allowGrippers(giver, receiver);
+    cw.setConfiguration(receiver, sol.receiver_q);
+    EXPECT_FALSE(cw.inCollision(giver, sol.giver_q));
+    cw.setConfiguration(giver, sol.giver_q);
+    EXPECT_FALSE(cw.inCollision(receiver, sol.receiver_q));
+    cw.setConfiguration(giver, qa0);
+    cw.setConfiguration(receiver, qb0);
+    cw.revokeAllowed(hands);
+  }
+  // Out of draws: no handoff, and the draws counted.
+  const ssg::Handoff none = ssg::sampleHandoff(cw, giver, receiver, o, 1, 0);
+  EXPECT_FALSE(none.ok);
+  EXPECT_EQ(none.tried, 0);
 }
 
 TEST(Manipulation, SixArmRingFollowsTheGraph)

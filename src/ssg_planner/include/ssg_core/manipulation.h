@@ -86,6 +86,11 @@ struct ManipulationOptions
   /// grasp, lift, meet-point and place configurations are the same as SSG's. Each leg
   /// records its own arm's part of the composite trajectory.
   bool centralized = false;
+  /// With centralized and a value above 0: the baseline finds each handoff as a
+  /// planner without the shared space graph would, by drawing it (sampleHandoff: this
+  /// many solutions, the least joint travel first, from up to 10 000 draws), in place
+  /// of the graph's meet-point candidates and the joint solve. For the benchmark.
+  int sampled_handoffs = 0;
   /// When set, called as the plan enters each stage, with its name: "arm sequence",
   /// "pick by <arm>", "handoff <giver> -> <receiver>", "place by <arm>".
   std::function<void(const std::string& stage)> progress;

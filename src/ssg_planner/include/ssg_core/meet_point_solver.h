@@ -65,6 +65,7 @@ struct Handoff
   /// Why candidates failed: no IK for the giver, for the receiver, the joint solve
   /// missed the handoff, a collision, too little clearance.
   int no_giver_ik = 0, no_receiver_ik = 0, missed = 0, colliding = 0, tight = 0;
+  bool drawn = false;  ///< sampleHandoff's: `tried` counts draws, not candidates
   std::string why() const;
 };
 
@@ -89,4 +90,17 @@ std::vector<Eigen::Vector3d> meetPointCandidates(const CollisionWorld& world, co
 Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::vector<Eigen::Vector3d>& candidates,
                      const HandoffOptions& options,
                      const std::function<bool(const HandoffSolution&)>& prefer = {});
+
+/// The handoff as a planner without the shared space graph finds it (the centralised
+/// baseline's `sampled` variant): giver configurations drawn uniformly within its
+/// limits, holding the object, then the receiver's IK (options.ik_restarts seeds) to
+/// the tool pose the relative transform puts it at; kept when both arms are
+/// collision-free, each with the other there, with options.min_clearance, and the giver
+/// free to go home (options.giver_home, when given) with the receiver there. No
+/// meet-point candidates and no joint solve; the receiver's reach sphere
+/// (options.receiver_reach, when given) only screens out draws beyond its reach before
+/// its IK. Up to @p wanted solutions from at most @p draws draws (seeded by
+/// options.seed), least joint travel first; Handoff::tried counts the draws.
+Handoff sampleHandoff(CollisionWorld& world, int giver, int receiver, const HandoffOptions& options, int wanted,
+                      int draws);
 }  // namespace ssg

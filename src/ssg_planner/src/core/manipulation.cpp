@@ -703,8 +703,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     // took twice as long at the 95th percentile).
     const Eigen::Vector3d receiver_tool = cw.toolPose(cb, cw.configuration(cb)).translation();
     const bool in_plane = planar(a) && planar(b);
-    const auto candidates = meetPointCandidates(cw, na.center, na.arm.sphere.radius, nb.center, nb.arm.sphere.radius,
-                                                ho.candidates, in_plane, &receiver_tool, in_plane ? 0.0 : 1.0);
+    const bool sampled = opt.centralized && opt.sampled_handoffs > 0;  // (the baseline's own draws instead)
+    const auto candidates =
+        sampled ? std::vector<Eigen::Vector3d>()
+                : meetPointCandidates(cw, na.center, na.arm.sphere.radius, nb.center, nb.arm.sphere.radius,
+                                      ho.candidates, in_plane, &receiver_tool, in_plane ? 0.0 : 1.0);
     if (planar(a) || planar(b))
       ho.position_tolerance = 5e-3;
     // The receiver takes the object with a straight approach, from `pre` (its gripper
@@ -746,7 +749,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       allowGripper(b, true);
       return ok;
     };
-    const Handoff h = solveHandoff(cw, ca, cb, candidates, ho, straight);
+    const Handoff h = sampled ? sampleHandoff(cw, ca, cb, ho, opt.sampled_handoffs, 10000)
+                              : solveHandoff(cw, ca, cb, candidates, ho, straight);
     t_meet += ms(tm, Clock::now());
     if (!h.ok)
       return finish(TaskCode::NO_MEET_POINT, "no feasible handoff between " + world_.arms()[a].id + " and " +

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace ssg
 {
@@ -119,11 +120,34 @@ void constraintCb(unsigned m, double* result, unsigned n, const double* x, doubl
         grad[c * n + i] = d[c];
     }
 }
+/// Allows the two grippers to touch for the life of the guard (while a handoff is solved).
+struct GrippersAllowed
+{
+  CollisionWorld& w;
+  std::vector<std::pair<std::string, std::string>> pairs;
+  GrippersAllowed(CollisionWorld& world, int a, int b) : w(world), pairs(world.allowGrippers(a, b)) {}
+  ~GrippersAllowed() { w.revokeAllowed(pairs); }
+  GrippersAllowed(const GrippersAllowed&) = delete;
+  GrippersAllowed& operator=(const GrippersAllowed&) = delete;
+};
+
+/// Both arms' joint travel from where they are [rad].
+double travel(const std::vector<double>& qa, const std::vector<double>& qa0, const std::vector<double>& qb,
+              const std::vector<double>& qb0)
+{
+  double t = 0.0;
+  for (std::size_t j = 0; j < qa.size(); ++j)
+    t += std::abs(qa[j] - qa0[j]);
+  for (std::size_t j = 0; j < qb.size(); ++j)
+    t += std::abs(qb[j] - qb0[j]);
+  return t;
+}
 }  // namespace
 
 std::string Handoff::why() const
 {
-  return std::to_string(tried) + " candidates: " + std::to_string(no_giver_ik) + " out of the giver's reach, " +
+  return std::to_string(tried) + (drawn ? " draws: " : " candidates: ") + std::to_string(no_giver_ik) +
+         " out of the giver's reach, " +
          std::to_string(no_receiver_ik) + " out of the receiver's, " + std::to_string(missed) + " missed, " +
          std::to_string(colliding) + " in collision, " + std::to_string(tight) + " too tight";
 }
@@ -175,13 +199,7 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
                      const HandoffOptions& o, const std::function<bool(const HandoffSolution&)>& prefer)
 {
   Handoff h;
-  // The two grippers may touch each other at a handoff (while solving it).
-  struct Revoke
-  {
-    CollisionWorld& w;
-    std::vector<std::pair<std::string, std::string>> pairs;
-    ~Revoke() { w.revokeAllowed(pairs); }
-  } revoke{world, world.allowGrippers(giver, receiver)};
+  const GrippersAllowed hands(world, giver, receiver);  // they meet at a handoff
   const ArmPlanner pa(world, giver), pb(world, receiver);
   const std::vector<double> qa0 = world.configuration(giver), qb0 = world.configuration(receiver);
   const Eigen::Vector3d axis_line =
@@ -305,10 +323,7 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
     prob.tools(x.data(), fa, fb);
     sol.position = 0.5 * (fa.translation() + fb.translation());
     sol.clearance = std::min(ca, cb);
-    for (std::size_t j = 0; j < qa.size(); ++j)
-      sol.travel += std::abs(qa[j] - qa0[j]);
-    for (std::size_t j = 0; j < qb.size(); ++j)
-      sol.travel += std::abs(qb[j] - qb0[j]);
+    sol.travel = travel(qa, qa0, qb, qb0);
     sol.preferred = prefer && prefer(sol);
     h.solutions.push_back(std::move(sol));
     h.ok = true;
@@ -323,6 +338,81 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
   auto rank = [](const HandoffSolution& s) { return std::make_pair(-std::round(s.clearance * 100.0), s.travel); };
   std::stable_sort(h.solutions.begin() + (h.ok && h.solutions.front().preferred ? 1 : 0), h.solutions.end(),
                    [&](const HandoffSolution& x, const HandoffSolution& y) { return rank(x) < rank(y); });
+  return h;
+}
+
+Handoff sampleHandoff(CollisionWorld& world, int giver, int receiver, const HandoffOptions& o, int wanted, int draws)
+{
+  Handoff h;
+  h.drawn = true;
+  const GrippersAllowed hands(world, giver, receiver);
+  const ArmPlanner pb(world, receiver);
+  const std::vector<double> qa0 = world.configuration(giver), qb0 = world.configuration(receiver);
+  const ReachSphere& s = o.receiver_reach;
+  std::mt19937_64 rng(o.seed);
+  IkOptions ik;
+  ik.orientation = o.orientation;
+  ik.position_tolerance = o.position_tolerance;
+  ik.angle_tolerance = o.angle_tolerance;
+  ik.restarts = o.ik_restarts;
+  while (h.tried < draws && static_cast<int>(h.solutions.size()) < wanted)
+  {
+    ++h.tried;
+    const std::vector<double> qa = world.armModel(giver).randomConfiguration(rng);
+    if (world.inCollision(giver, qa))
+    {
+      ++h.colliding;
+      continue;
+    }
+    const Eigen::Isometry3d tb = world.toolPose(giver, qa) * o.receiver_in_giver;
+    const double d = (tb.translation() - s.center).norm();
+    if (s.radius > 0.0 && (d > s.radius + o.position_tolerance || d < s.inner - o.position_tolerance))
+    {
+      ++h.no_receiver_ik;
+      continue;
+    }
+    world.setConfiguration(giver, qa);
+    ik.seed = o.seed + static_cast<std::uint64_t>(h.tried);
+    std::vector<double> qb;
+    const bool reached = pb.ik(tb, qb0, ik, qb);
+    double ca = 0.0, cb = 0.0;
+    bool free = false;
+    if (reached)
+    {
+      cb = world.clearance(receiver, qb);
+      world.setConfiguration(giver, qa0);
+      world.setConfiguration(receiver, qb);
+      free = !world.inCollision(giver, qa) && (o.giver_home.empty() || !world.inCollision(giver, o.giver_home));
+      ca = free ? world.clearance(giver, qa) : 0.0;
+    }
+    world.setConfiguration(giver, qa0);
+    world.setConfiguration(receiver, qb0);
+    if (!reached)
+    {
+      ++h.no_receiver_ik;
+      continue;
+    }
+    if (!free)
+    {
+      ++h.colliding;
+      continue;
+    }
+    if (std::min(ca, cb) < o.min_clearance)
+    {
+      ++h.tight;
+      continue;
+    }
+    HandoffSolution sol;
+    sol.giver_q = qa;
+    sol.receiver_q = qb;
+    sol.position = 0.5 * (world.toolPose(giver, qa).translation() + tb.translation());
+    sol.clearance = std::min(ca, cb);
+    sol.travel = travel(qa, qa0, qb, qb0);
+    h.solutions.push_back(std::move(sol));
+    h.ok = true;
+  }
+  std::stable_sort(h.solutions.begin(), h.solutions.end(),
+                   [](const HandoffSolution& x, const HandoffSolution& y) { return x.travel < y.travel; });
   return h;
 }
 }  // namespace ssg
