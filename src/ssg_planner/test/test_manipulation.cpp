@@ -512,6 +512,29 @@ TEST(Manipulation, GroceryThroughThreeArms)
   expectSoundPlan(world, tp, task.goal);
 }
 
+TEST(Manipulation, AGraspSearchThatFindsNothingIsNotRepeated)
+{
+  // On these seeds fanuc_a's first grasp search (with a straight approach) found no IK
+  // solution at all, and the second (any grasp it can lift) went through the same
+  // random seeds again: NO_IK_SOLUTION on 13 of 5000 seeds of pack_tea, 1 of pack_soup.
+  const ssg::World world = load("grocery_four_arms");
+  ssg::ManipulationPlanner planner(world);
+  for (const auto& [task_name, seed] : std::vector<std::pair<std::string, std::uint64_t>>{{"pack_tea", 272},
+                                                                                          {"pack_soup", 4697}})
+  {
+    SCOPED_TRACE(task_name + " seed " + std::to_string(seed));
+    const auto& tasks = world.scene().tasks;
+    const auto task = std::find_if(tasks.begin(), tasks.end(), [&](const auto& t) { return t.name == task_name; });
+    ASSERT_NE(task, tasks.end());
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    o.motion.time_limit = 5.0;
+    const ssg::TaskPlan tp = planner.plan(task->object, task->goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    expectSoundPlan(world, tp, task->goal);
+  }
+}
+
 // The benchmark's fenced row of three FANUC arms: the can goes f1 -> f2 -> f3 through
 // the two windows in the fences, SSG's plans and the centralised baseline's; SSG's are
 // replayed (the baseline's simultaneous motions are replayed in the test above).
