@@ -131,8 +131,8 @@ void row(const std::string& scene, const std::string& task, const char* planner,
               st.runs, 100.0 * st.ok / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95),
               percentile(st.mp, 0.5), percentile(st.motion, 0.5));
   if (!st.first_failure.empty())
-    std::fprintf(stderr, "%s %s %s, first failure: %s\n", scene.c_str(), task.c_str(), planner,
-                 st.first_failure.c_str());
+    std::fprintf(stderr, "%s %s %s: %d of %d failed, the first %s\n", scene.c_str(), task.c_str(), planner,
+                 st.runs - st.ok, st.runs, st.first_failure.c_str());
   std::fflush(stdout);
   if (csv)
     std::fprintf(csv, "%s,%s,%s,%d,%g,%d,%.4f,%.4f,%.4f\n", scene.c_str(), task.c_str(), planner, arms, time_limit,
