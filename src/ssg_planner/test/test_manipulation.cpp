@@ -633,6 +633,40 @@ TEST(Manipulation, AnUpdatedPlannerPlansAsOneBuiltAnew)
     }
 }
 
+TEST(Manipulation, AnArmThatCannotPlaceHandsTheObjectToOneThatCan)
+{
+  // The two-table scene with the can 5 cm and the goal 12 cm nearer the MOVO's left
+  // side: by the graph's reach spheres the left arm reaches both, but it finds no place
+  // at the goal; the sequence without it as the goal arm hands the can to the right arm.
+  std::string text = readText(ssg_test::scenesDir() + "/movo_two_tables.yaml");
+  const auto swap = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  swap("pose: {xyz: [0.9, 0.5, 0.80]}", "pose: {xyz: [0.848, 0.420, 0.80]}");
+  swap("goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.281, -0.473, 0.90]}");
+  const ssg::World world = loadText("movo_near_goal.yaml", text);
+  const auto& task = world.scene().tasks.at(0);
+  const auto& g = world.graph();
+  const auto alone = ssg::shortestSequence(g, world.objectPose(task.object).translation(), task.goal.translation(),
+                                           world.searchMethod());
+  ASSERT_EQ(ids(world, alone.arms), (std::vector<std::string>{"movo/left"}));
+  ssg::ManipulationPlanner planner(world);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"movo/left", "movo/right"}));
+    EXPECT_NE(tp.message.find("failed first along movo/left: arm movo/left cannot place"), std::string::npos)
+        << tp.message;
+    expectSoundPlan(world, tp, task.goal);
+  }
+}
+
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
 {
   // The two-table handoff with a box (9 x 10 x 16 cm) for the can: deeper than the

@@ -77,6 +77,37 @@ TEST(Sequence, SixArmRingPicksR1R6R5)
   }
 }
 
+TEST(Sequence, ExclusionsTakeTheWayRoundTheRing)
+{
+  // What a failed plan rules out: a handoff (the way round the other side of the ring),
+  // or the only arm that reaches o_init or o_goal (no sequence then).
+  const auto w = loadScene("planar_6arm");
+  const auto& g = w.graph();
+  const auto& t = w.scene().tasks.at(0);
+  const Eigen::Vector3d a = w.scene().object(t.object)->pose.translation(), b = t.goal.translation();
+  const int r1 = 0, r5 = 4, r6 = 5;
+  ASSERT_EQ(g.nodes()[r1].arm.id, "r1/arm");
+  ASSERT_EQ(g.nodes()[r6].arm.id, "r6/arm");
+  for (auto m : {ssg::SearchMethod::BFS, ssg::SearchMethod::DIJKSTRA})
+  {
+    ssg::SequenceExclusions without;
+    without.handoffs = {{r6, r5}};
+    const auto round = ssg::shortestSequence(g, a, b, m, &without);
+    ASSERT_EQ(round.status, ssg::ArmSequence::OK);
+    EXPECT_EQ(ids(g, round.arms), (std::vector<std::string>{"r1/arm", "r2/arm", "r3/arm", "r4/arm", "r5/arm"}));
+    without.handoffs = {{r5, r6}};  // the other direction: no matter
+    EXPECT_EQ(ids(g, ssg::shortestSequence(g, a, b, m, &without).arms),
+              (std::vector<std::string>{"r1/arm", "r6/arm", "r5/arm"}));
+    without.handoffs = {{r6, r5}, {3, r5}};  // and r4 -> r5
+    EXPECT_EQ(ssg::shortestSequence(g, a, b, m, &without).status, ssg::ArmSequence::DISCONNECTED);
+    ssg::SequenceExclusions no_init, no_goal;
+    no_init.init = {r1};
+    no_goal.goal = {r5};
+    EXPECT_EQ(ssg::shortestSequence(g, a, b, m, &no_init).status, ssg::ArmSequence::NO_INIT_ARM);
+    EXPECT_EQ(ssg::shortestSequence(g, a, b, m, &no_goal).status, ssg::ArmSequence::NO_GOAL_ARM);
+  }
+}
+
 TEST(Sequence, ThreeArmRowAndParallelTasks)
 {
   const auto w3 = loadScene("planar_3arm");

@@ -13,6 +13,7 @@
 #include "ssg_core/arm_planner.h"
 #include "ssg_core/collision_world.h"
 #include "ssg_core/meet_point_solver.h"
+#include "ssg_core/sequence.h"
 #include "ssg_core/world.h"
 
 namespace ssg
@@ -115,7 +116,9 @@ public:
   void update();
 
   /// Plans carrying @p object to @p goal (world frame). The collision world is put back
-  /// as it was after each plan.
+  /// as it was after each plan. Along the graph's arm sequence; when one of its arms
+  /// cannot pick or place the object there, or two cannot hand it over, along the
+  /// shortest sequence without that (up to 3 more; the message then says what failed).
   TaskPlan plan(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options);
 
   /// Plans one arm's motion of a leg: World arm @p arm from @p start to @p goal, in the
@@ -143,6 +146,10 @@ public:
   const World& world() const { return world_; }
 
 private:
+  /// plan() along the shortest sequence @p without, naming in @p blocked what failed
+  /// that another sequence may avoid (the arm that could not pick or place, the handoff).
+  TaskPlan planAlong(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options,
+                     const SequenceExclusions& without, SequenceExclusions& blocked);
   void build();
   /// Where scene robot @p r's base is, by the graph (a mobile base may have moved).
   Eigen::Isometry3d basePose(std::size_t r) const;

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ssg_core/graph.h"
@@ -37,11 +38,23 @@ struct ArmSequence
   static const char* statusName(Status s);
 };
 
-/// Shortest arm sequence from any arm reaching @p o_init to any arm reaching @p o_goal.
+/// What a sequence search must do without: arms that reach o_init (or o_goal) by the
+/// graph but could not pick there (place there), and handoffs (giver -> receiver) that
+/// could not be made. Node indices.
+struct SequenceExclusions
+{
+  std::vector<int> init, goal;
+  std::vector<std::pair<int, int>> handoffs;
+  bool empty() const { return init.empty() && goal.empty() && handoffs.empty(); }
+};
+
+/// Shortest arm sequence from any arm reaching @p o_init to any arm reaching @p o_goal
+/// (but those that @p without names, when given, and through none of its handoffs).
 /// Ties are broken deterministically: lower cost, then fewer hops, then the lower
 /// predecessor index, then the lower goal index.
 ArmSequence shortestSequence(const SharedSpaceGraph& graph, const Eigen::Vector3d& o_init,
-                             const Eigen::Vector3d& o_goal, SearchMethod method);
+                             const Eigen::Vector3d& o_goal, SearchMethod method,
+                             const SequenceExclusions* without = nullptr);
 
 struct MeetPoint
 {

@@ -187,6 +187,61 @@ void ManipulationPlanner::placeObstacles()
 TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isometry3d& goal,
                                    const ManipulationOptions& opt)
 {
+  // The graph's sequence first; when an arm of it cannot pick or place the object, or
+  // two of its arms cannot hand it over, the shortest sequence without that arm (in
+  // that role) or that handoff next, up to three more. (The graph's reach model is an
+  // outer bound: an arm it says reaches the goal may find no place there that another
+  // arm, handed the object, finds.)
+  const auto t0 = Clock::now();
+  SequenceExclusions without;
+  TaskPlan first;
+  double t_sequence = 0.0, t_meet = 0.0, t_motion = 0.0, t_ik = 0.0;
+  std::vector<std::string> failed;  // "along <arms>: <why>", one per sequence tried
+  for (int attempt = 0;; ++attempt)
+  {
+    SequenceExclusions blocked;
+    TaskPlan tp = planAlong(object, goal, opt, without, blocked);
+    t_sequence += tp.t_sequence;
+    t_meet += tp.t_meet_points;
+    t_motion += tp.t_motion;
+    t_ik += tp.t_ik;
+    if (attempt == 0)
+      first = tp;
+    if (!tp.ok())
+    {
+      std::string arms;
+      for (int a : tp.sequence)
+        arms += (arms.empty() ? "" : " -> ") + world_.arms()[a].id;
+      failed.push_back(arms.empty() ? "no other sequence" : "along " + arms + ": " + tp.message);
+    }
+    const bool again = !tp.ok() && !blocked.empty() && attempt < 3 && !opt.motion.isCanceled();
+    if (tp.ok() || !again)
+    {
+      // A success names the sequences that failed before it; a failure is the graph's
+      // sequence's, naming the others tried.
+      TaskPlan& out = tp.ok() ? tp : first;
+      std::string others;
+      for (std::size_t k = tp.ok() ? 0 : 1; k < failed.size(); ++k)
+        others += (others.empty() ? "" : "; ") + failed[k];
+      if (!others.empty())
+        out.message += (tp.ok() ? " (failed first " : " (then ") + others + ")";
+      out.t_sequence = t_sequence;
+      out.t_meet_points = t_meet;
+      out.t_motion = t_motion;
+      out.t_ik = t_ik;
+      out.t_total = ms(t0, Clock::now());
+      return out;
+    }
+    without.init.insert(without.init.end(), blocked.init.begin(), blocked.init.end());
+    without.goal.insert(without.goal.end(), blocked.goal.begin(), blocked.goal.end());
+    without.handoffs.insert(without.handoffs.end(), blocked.handoffs.begin(), blocked.handoffs.end());
+  }
+}
+
+TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::Isometry3d& goal,
+                                        const ManipulationOptions& opt, const SequenceExclusions& without,
+                                        SequenceExclusions& blocked)
+{
   const auto t0 = Clock::now();
   TaskPlan tp;
   tp.object = object;
@@ -234,8 +289,8 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   // Stage 1: arm sets and arm sequence on the graph (Algorithm 2, lines 1-5).
   stage("arm sequence");
   const auto t_seq = Clock::now();
-  const ArmSequence seq =
-      shortestSequence(world_.graph(), start_pose.translation(), goal.translation(), world_.searchMethod());
+  const ArmSequence seq = shortestSequence(world_.graph(), start_pose.translation(), goal.translation(),
+                                           world_.searchMethod(), &without);
   tp.t_sequence = ms(t_seq, Clock::now());
   switch (seq.status)
   {
@@ -629,8 +684,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   if (!pick_approach)
   {
     if (!solvePick(q, lifts ? std::function<bool(const std::vector<double>&)>(liftable) : nullptr, !planar(first)))
+    {
+      blocked.init.push_back(static_cast<int>(first));
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[first].id + " cannot grasp " + object +
                                                   (lifts ? " and lift it" : ""));
+    }
     pick_approach = offObject(first, q, back(first, q), q_pre);
   }
   // To the grasp, the last of the way the straight approach (when there is one).
@@ -657,7 +715,10 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   {
     allowSupports(sup, true);
     if (lift_from != q && !above(first, q, q_up))
+    {
+      blocked.init.push_back(static_cast<int>(first));
       return finish(TaskCode::NO_IK_SOLUTION, world_.arms()[first].id + " cannot lift " + object);
+    }
     std::vector<double> q_high;
     if (shifted(first, q, Eigen::Vector3d::UnitZ(), q_high, {0.20}))
       q_up = q_high;
@@ -759,9 +820,13 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     const Handoff h = sampled ? sampleHandoff(cw, ca, cb, ho, opt.sampled_handoffs, 10000)
                               : solveHandoff(cw, ca, cb, candidates, ho, straight);
     t_meet += ms(tm, Clock::now());
+    const std::pair<int, int> handoff(static_cast<int>(a), static_cast<int>(b));
     if (!h.ok)
+    {
+      blocked.handoffs.push_back(handoff);
       return finish(TaskCode::NO_MEET_POINT, "no feasible handoff between " + world_.arms()[a].id + " and " +
                                                  world_.arms()[b].id + " (" + h.why() + ")");
+    }
     // The giver brings the object and the receiver comes to take it, grippers facing;
     // when the receiver stands in the giver's way, it goes first (prioritised planning).
     // When the arms cannot get to a handoff, the next one is tried.
@@ -839,7 +904,10 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
       cw.setConfiguration(cb, qb_before);
     }
     if (!chosen)
+    {
+      blocked.handoffs.push_back(handoff);
       return finish(code, failure + " (" + std::to_string(h.solutions.size()) + " handoffs tried)");
+    }
     const HandoffSolution& hs = *chosen;
     const Eigen::Isometry3d object_pose = cw.toolPose(ca, hs.giver_q) * holding;
     tp.meet_points.push_back(object_pose.translation());
@@ -862,8 +930,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   if (planar(last))
   {
     if (!solveTool(last, goal, holding.inverse(), q))
+    {
+      blocked.goal.push_back(static_cast<int>(last));
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
                                                   " at the goal");
+    }
     if (!move(last, q, r))
       return finish(taskCode(r.code), world_.arms()[last].id + " place: " + r.message);
     addLeg(last, Leg::TRANSFER, "place", r, holding);
@@ -892,8 +963,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
     t_motion += ms(tm, Clock::now());
     t_ik += ms(tm, Clock::now());
     if (!found)
+    {
+      blocked.goal.push_back(static_cast<int>(last));
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
                                                   " at the goal");
+    }
     if (!move(last, q_up, r))
       return finish(taskCode(r.code), world_.arms()[last].id + " to the goal: " + r.message);
     addLeg(last, Leg::TRANSFER, "to goal", r, holding);

@@ -31,11 +31,21 @@ const char* ArmSequence::statusName(Status s)
 }
 
 ArmSequence shortestSequence(const SharedSpaceGraph& graph, const Eigen::Vector3d& o_init,
-                             const Eigen::Vector3d& o_goal, SearchMethod method)
+                             const Eigen::Vector3d& o_goal, SearchMethod method, const SequenceExclusions* without)
 {
   ArmSequence out;
-  const std::vector<int> init = armsReaching(graph, o_init);
-  const std::vector<int> goal = armsReaching(graph, o_goal);
+  const SequenceExclusions none;
+  const SequenceExclusions& ex = without ? *without : none;
+  const auto named = [](const std::vector<int>& list, int i) {
+    return std::find(list.begin(), list.end(), i) != list.end();
+  };
+  std::vector<int> init = armsReaching(graph, o_init);
+  std::vector<int> goal = armsReaching(graph, o_goal);
+  init.erase(std::remove_if(init.begin(), init.end(), [&](int i) { return named(ex.init, i); }), init.end());
+  goal.erase(std::remove_if(goal.begin(), goal.end(), [&](int i) { return named(ex.goal, i); }), goal.end());
+  const auto barred = [&](int u, int v) {
+    return std::find(ex.handoffs.begin(), ex.handoffs.end(), std::make_pair(u, v)) != ex.handoffs.end();
+  };
   if (init.empty())
   {
     out.status = ArmSequence::NO_INIT_ARM;
@@ -65,7 +75,7 @@ ArmSequence shortestSequence(const SharedSpaceGraph& graph, const Eigen::Vector3
       const int u = queue.front();
       queue.pop_front();
       for (int v : graph.neighbors(u))
-        if (cost[v] == INF)
+        if (cost[v] == INF && !barred(u, v))
         {
           cost[v] = cost[u] + 1.0;  // Def. 4.2.4
           hops[v] = hops[u] + 1;
@@ -93,7 +103,7 @@ ArmSequence shortestSequence(const SharedSpaceGraph& graph, const Eigen::Vector3
       done[u] = true;
       for (int v : graph.neighbors(u))
       {
-        if (done[v])
+        if (done[v] || barred(u, v))
           continue;
         const double nc = c + graph.edge(u, v)->weight;  // Def. 4.2.7
         const std::size_t nh = h + 1;
