@@ -667,6 +667,37 @@ TEST(Manipulation, AnArmThatCannotPlaceHandsTheObjectToOneThatCan)
   }
 }
 
+TEST(Manipulation, AnArmThatCannotCarryTheObjectAloneHasItHandedOver)
+{
+  // The three-table scene with the cereal and its goal moved by 4 to 9 cm: by the graph
+  // the right arm reaches both and carries the box alone, but no path takes it there
+  // holding the box (none in 30 s either); with the left arm picking and handing over,
+  // it plans.
+  std::string text = readText(ssg_test::scenesDir() + "/movo_three_tables.yaml");
+  const auto swap = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  swap("pose: {xyz: [0.3, 1.0, 0.84]}", "pose: {xyz: [0.229, 0.913, 0.84]}");
+  swap("goal: {xyz: [0.32, -0.6, 0.94]}", "goal: {xyz: [0.280, -0.584, 0.94]}");
+  const ssg::World world = loadText("movo_cereal_far.yaml", text);
+  const auto& task = world.scene().tasks.at(1);
+  ASSERT_EQ(task.object, "cereal");
+  const auto alone = ssg::shortestSequence(world.graph(), world.objectPose(task.object).translation(),
+                                           task.goal.translation(), world.searchMethod());
+  ASSERT_EQ(ids(world, alone.arms), (std::vector<std::string>{"movo/right"}));
+  ssg::ManipulationPlanner planner(world);
+  ssg::ManipulationOptions o;
+  o.motion.time_limit = 0.5;
+  const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+  ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+  EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"movo/left", "movo/right"}));
+  EXPECT_NE(tp.message.find("failed first along movo/right: movo/right to the goal"), std::string::npos)
+      << tp.message;
+  expectSoundPlan(world, tp, task.goal);
+}
+
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
 {
   // The two-table handoff with a box (9 x 10 x 16 cm) for the can: deeper than the

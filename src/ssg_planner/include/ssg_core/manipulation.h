@@ -117,8 +117,9 @@ public:
 
   /// Plans carrying @p object to @p goal (world frame). The collision world is put back
   /// as it was after each plan. Along the graph's arm sequence; when one of its arms
-  /// cannot pick or place the object there, or two cannot hand it over, along the
-  /// shortest sequence without that (up to 3 more; the message then says what failed).
+  /// cannot pick the object, place it or carry it to the goal, or two cannot hand it
+  /// over, along the shortest sequence without that (up to 3 more; the message then
+  /// says what failed).
   TaskPlan plan(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options);
 
   /// Plans one arm's motion of a leg: World arm @p arm from @p start to @p goal, in the

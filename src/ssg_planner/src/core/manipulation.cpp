@@ -187,11 +187,11 @@ void ManipulationPlanner::placeObstacles()
 TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isometry3d& goal,
                                    const ManipulationOptions& opt)
 {
-  // The graph's sequence first; when an arm of it cannot pick or place the object, or
-  // two of its arms cannot hand it over, the shortest sequence without that arm (in
-  // that role) or that handoff next, up to three more. (The graph's reach model is an
-  // outer bound: an arm it says reaches the goal may find no place there that another
-  // arm, handed the object, finds.)
+  // The graph's sequence first; when an arm of it cannot pick, place or carry the
+  // object to the goal, or two of its arms cannot hand it over, the shortest sequence
+  // without that arm (in that role) or that handoff next, up to three more. (The
+  // graph's reach model is an outer bound: an arm it says reaches the goal may find no
+  // place there that another arm, handed the object, finds.)
   const auto t0 = Clock::now();
   SequenceExclusions without;
   TaskPlan first;
@@ -925,6 +925,15 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
   const std::size_t last = static_cast<std::size_t>(tp.sequence.back());
   stage("place by " + world_.arms()[last].id);
   const int cl = collision_arm_[last];
+  // When the last arm cannot carry the object to the goal, another arm may carry it part
+  // of the way: one that picks and hands it over (the arm alone), or the last arm
+  // handed it elsewhere (a sequence without this handoff).
+  const auto carryBlocked = [&] {
+    if (tp.sequence.size() == 1)
+      blocked.init.push_back(tp.sequence[0]);
+    else
+      blocked.handoffs.emplace_back(tp.sequence[tp.sequence.size() - 2], tp.sequence.back());
+  };
   // Place: the tool where the held object sits at the goal (any turn about the
   // vertical), reached from just above it; a planar arm puts it down where it is.
   if (planar(last))
@@ -936,7 +945,10 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
                                                   " at the goal");
     }
     if (!move(last, q, r))
+    {
+      carryBlocked();
       return finish(taskCode(r.code), world_.arms()[last].id + " place: " + r.message);
+    }
     addLeg(last, Leg::TRANSFER, "place", r, holding);
   }
   else
@@ -969,7 +981,10 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
                                                   " at the goal");
     }
     if (!move(last, q_up, r))
+    {
+      carryBlocked();
       return finish(taskCode(r.code), world_.arms()[last].id + " to the goal: " + r.message);
+    }
     addLeg(last, Leg::TRANSFER, "to goal", r, holding);
     allowSupports(sup, true);
     if (!move(last, q, r, true))
