@@ -40,6 +40,23 @@ ssg::World loadText(const std::string& name, const std::string& text,
   return ssg::World::load(ssg_test::writeFile(name, text), o);
 }
 
+/// Scene @p scene of config/scenes with each text of @p swaps put in place of another
+/// (each must be there), written as @p name.
+ssg::World loadVariant(const std::string& scene, const std::string& name,
+                       const std::vector<std::pair<std::string, std::string>>& swaps)
+{
+  std::string text = readText(ssg_test::scenesDir() + "/" + scene + ".yaml");
+  for (const auto& [from, to] : swaps)
+  {
+    const auto at = text.find(from);
+    if (at == std::string::npos)
+      ADD_FAILURE() << "not in " << scene << ": " << from;
+    else
+      text.replace(at, from.size(), to);
+  }
+  return loadText(name, text);
+}
+
 /// Replays @p tp in a fresh collision world of the scene (with @p voxels, those in place
 /// of its obstacles) and checks it.
 void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eigen::Isometry3d& goal,
@@ -247,6 +264,23 @@ void expectBoxHeldInFrontOfThePalm(const ssg::ManipulationPlanner& planner, cons
     EXPECT_GE(ahead - half_depth, -planner.palmGap(arm) - 1e-3) << leg.purpose;
   }
 }
+/// @p task of @p world, where the graph's sequence is @p first (whose plan fails),
+/// planned along @p then instead, the message saying @p why; the plan replayed.
+void expectPlannedAlongTheNext(const ssg::World& world, const ssg::TaskSpec& task, const ssg::ManipulationOptions& o,
+                               const std::vector<std::string>& first, const std::vector<std::string>& then,
+                               const std::string& why)
+{
+  const auto graphs = ssg::shortestSequence(world.graph(), world.objectPose(task.object).translation(),
+                                            task.goal.translation(), world.searchMethod());
+  ASSERT_EQ(ids(world, graphs.arms), first);
+  ssg::ManipulationPlanner planner(world);
+  const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+  ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+  EXPECT_EQ(ids(world, tp.sequence), then);
+  EXPECT_NE(tp.message.find(why), std::string::npos) << tp.message;
+  expectSoundPlan(world, tp, task.goal);
+}
+
 /// A centralised plan's one handoff: the giver and the receiver move to it in one
 /// composite motion (one start, one clock), replayed together point by point and
 /// halfway between, touching nothing they may not; at the end the object is at the
@@ -638,32 +672,17 @@ TEST(Manipulation, AnArmThatCannotPlaceHandsTheObjectToOneThatCan)
   // The two-table scene with the can 5 cm and the goal 12 cm nearer the MOVO's left
   // side: by the graph's reach spheres the left arm reaches both, but it finds no place
   // at the goal; the sequence without it as the goal arm hands the can to the right arm.
-  std::string text = readText(ssg_test::scenesDir() + "/movo_two_tables.yaml");
-  const auto swap = [&](const std::string& from, const std::string& to) {
-    const auto at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  };
-  swap("pose: {xyz: [0.9, 0.5, 0.80]}", "pose: {xyz: [0.848, 0.420, 0.80]}");
-  swap("goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.281, -0.473, 0.90]}");
-  const ssg::World world = loadText("movo_near_goal.yaml", text);
-  const auto& task = world.scene().tasks.at(0);
-  const auto& g = world.graph();
-  const auto alone = ssg::shortestSequence(g, world.objectPose(task.object).translation(), task.goal.translation(),
-                                           world.searchMethod());
-  ASSERT_EQ(ids(world, alone.arms), (std::vector<std::string>{"movo/left"}));
-  ssg::ManipulationPlanner planner(world);
+  const ssg::World world =
+      loadVariant("movo_two_tables", "movo_near_goal.yaml",
+                  {{"pose: {xyz: [0.9, 0.5, 0.80]}", "pose: {xyz: [0.848, 0.420, 0.80]}"},
+                   {"goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.281, -0.473, 0.90]}"}});
   for (std::uint64_t seed = 1; seed <= 3; ++seed)
   {
     SCOPED_TRACE("seed " + std::to_string(seed));
     ssg::ManipulationOptions o;
     o.motion.seed = seed;
-    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
-    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
-    EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"movo/left", "movo/right"}));
-    EXPECT_NE(tp.message.find("failed first along movo/left: arm movo/left cannot place"), std::string::npos)
-        << tp.message;
-    expectSoundPlan(world, tp, task.goal);
+    expectPlannedAlongTheNext(world, world.scene().tasks.at(0), o, {"movo/left"}, {"movo/left", "movo/right"},
+                              "failed first along movo/left: arm movo/left cannot place");
   }
 }
 
@@ -673,29 +692,15 @@ TEST(Manipulation, AnArmThatCannotCarryTheObjectAloneHasItHandedOver)
   // the right arm reaches both and carries the box alone, but no path takes it there
   // holding the box (none in 30 s either); with the left arm picking and handing over,
   // it plans.
-  std::string text = readText(ssg_test::scenesDir() + "/movo_three_tables.yaml");
-  const auto swap = [&](const std::string& from, const std::string& to) {
-    const auto at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  };
-  swap("pose: {xyz: [0.3, 1.0, 0.84]}", "pose: {xyz: [0.229, 0.913, 0.84]}");
-  swap("goal: {xyz: [0.32, -0.6, 0.94]}", "goal: {xyz: [0.280, -0.584, 0.94]}");
-  const ssg::World world = loadText("movo_cereal_far.yaml", text);
-  const auto& task = world.scene().tasks.at(1);
-  ASSERT_EQ(task.object, "cereal");
-  const auto alone = ssg::shortestSequence(world.graph(), world.objectPose(task.object).translation(),
-                                           task.goal.translation(), world.searchMethod());
-  ASSERT_EQ(ids(world, alone.arms), (std::vector<std::string>{"movo/right"}));
-  ssg::ManipulationPlanner planner(world);
+  const ssg::World world =
+      loadVariant("movo_three_tables", "movo_cereal_far.yaml",
+                  {{"pose: {xyz: [0.3, 1.0, 0.84]}", "pose: {xyz: [0.229, 0.913, 0.84]}"},
+                   {"goal: {xyz: [0.32, -0.6, 0.94]}", "goal: {xyz: [0.280, -0.584, 0.94]}"}});
+  ASSERT_EQ(world.scene().tasks.at(1).object, "cereal");
   ssg::ManipulationOptions o;
   o.motion.time_limit = 0.5;
-  const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
-  ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
-  EXPECT_EQ(ids(world, tp.sequence), (std::vector<std::string>{"movo/left", "movo/right"}));
-  EXPECT_NE(tp.message.find("failed first along movo/right: movo/right to the goal"), std::string::npos)
-      << tp.message;
-  expectSoundPlan(world, tp, task.goal);
+  expectPlannedAlongTheNext(world, world.scene().tasks.at(1), o, {"movo/right"}, {"movo/left", "movo/right"},
+                            "failed first along movo/right: movo/right to the goal");
 }
 
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
@@ -703,16 +708,11 @@ TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
   // The two-table handoff with a box (9 x 10 x 16 cm) for the can: deeper than the
   // palm from its axis, whichever face is taken, so every grasp holds it off the tool's
   // axis, its near side at the palm.
-  std::string text = readText(ssg_test::scenesDir() + "/movo_two_tables.yaml");
-  const auto swap = [&](const std::string& from, const std::string& to) {
-    const auto at = text.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    text.replace(at, from.size(), to);
-  };
-  swap("shape: cylinder, dimensions: [0.035, 0.12], pose: {xyz: [0.9, 0.5, 0.80]}",
-       "shape: box, dimensions: [0.09, 0.10, 0.16], pose: {xyz: [0.9, 0.5, 0.82]}");
-  swap("goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.4, -0.5, 0.92]}");
-  const ssg::World world = loadText("movo_deep_box.yaml", text);
+  const ssg::World world =
+      loadVariant("movo_two_tables", "movo_deep_box.yaml",
+                  {{"shape: cylinder, dimensions: [0.035, 0.12], pose: {xyz: [0.9, 0.5, 0.80]}",
+                    "shape: box, dimensions: [0.09, 0.10, 0.16], pose: {xyz: [0.9, 0.5, 0.82]}"},
+                   {"goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.4, -0.5, 0.92]}"}});
   ssg::ManipulationPlanner planner(world);
   const auto& task = world.scene().tasks.at(0);
   for (std::uint64_t seed = 1; seed <= 10; ++seed)
