@@ -201,12 +201,14 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   {
     SequenceExclusions blocked;
     TaskPlan tp = planAlong(object, goal, opt, without, blocked);
+    if (attempt == 0 && (tp.ok() || blocked.empty()))
+      return tp;  // (as planned along the graph's sequence)
     t_sequence += tp.t_sequence;
     t_meet += tp.t_meet_points;
     t_motion += tp.t_motion;
     t_ik += tp.t_ik;
     if (attempt == 0)
-      first = tp;
+      first = tp;  // a failure: its legs are few
     if (!tp.ok())
     {
       std::string arms;
