@@ -236,6 +236,21 @@ void breakdown(const std::string& scene, const std::string& task, const Stats& s
   std::printf("\n\n");
 }
 
+/// The baselines' rows of one task: the certified one, the discrete one with
+/// @p discrete, the sampled one with @p sampled > 0.
+void baselineRows(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool discrete,
+                  int sampled, std::FILE* csv, int arms)
+{
+  const std::string& scene = world.scene().name;
+  row(scene, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, arms, time_limit);
+  if (discrete)
+    row(scene, task.name, "centralized-discrete", run(world, task, seeds, time_limit, true, true), csv, arms,
+        time_limit);
+  if (sampled > 0)
+    row(scene, task.name, "centralized-sampled", run(world, task, seeds, time_limit, true, false, 0.0, sampled), csv,
+        arms, time_limit);
+}
+
 /// Rows of 2..@p max arms made by @p scene (n -> scene text), written to a temporary
 /// directory: SSG and the baseline on each (the discrete baseline with @p discrete, the
 /// sampled one with @p sampled > 0).
@@ -254,15 +269,8 @@ void rows(const std::string& family, const std::function<std::string(int)>& scen
     const ssg::World world = ssg::World::load(file.string(), wo);
     const auto& task = world.scene().tasks.at(0);
     row(world.scene().name, task.name, "ssg", run(world, task, seeds, time_limit, false), csv, n, time_limit);
-    if (!baseline)
-      continue;
-    row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, n, time_limit);
-    if (discrete)
-      row(world.scene().name, task.name, "centralized-discrete", run(world, task, seeds, time_limit, true, true),
-          csv, n, time_limit);
-    if (sampled > 0)
-      row(world.scene().name, task.name, "centralized-sampled",
-          run(world, task, seeds, time_limit, true, false, 0.0, sampled), csv, n, time_limit);
+    if (baseline)
+      baselineRows(world, task, seeds, time_limit, discrete, sampled, csv, n);
   }
 }
 }  // namespace
@@ -350,16 +358,7 @@ int benchMain(int argc, char** argv)
       const Stats st = run(world, task, seeds, time_limit, false);
       row(world.scene().name, task.name, "ssg", st, csv, arms, time_limit);
       if (baseline)
-      {
-        row(world.scene().name, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, arms,
-            time_limit);
-        if (discrete)
-          row(world.scene().name, task.name, "centralized-discrete",
-              run(world, task, seeds, time_limit, true, true), csv, arms, time_limit);
-        if (sampled > 0)
-          row(world.scene().name, task.name, "centralized-sampled",
-              run(world, task, seeds, time_limit, true, false, 0.0, sampled), csv, arms, time_limit);
-      }
+        baselineRows(world, task, seeds, time_limit, discrete, sampled, csv, arms);
       if (legs)
         breakdown(world.scene().name, task.name, st);
       if (voxels > 0.0 && !world.graph().obstacles().empty())

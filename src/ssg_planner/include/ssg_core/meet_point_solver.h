@@ -93,7 +93,8 @@ Handoff solveHandoff(CollisionWorld& world, int giver, int receiver, const std::
 
 /// The handoff as a planner without the shared space graph finds it (the centralised
 /// baseline's `sampled` variant): giver configurations drawn uniformly within its
-/// limits, holding the object, then the receiver's IK (options.ik_restarts seeds) to
+/// limits, holding the object (a draw in collision with the receiver where it stands
+/// is passed over before any IK), then the receiver's IK (options.ik_restarts seeds) to
 /// the tool pose the relative transform puts it at; kept when both arms are
 /// collision-free, each with the other there, with options.min_clearance, and the giver
 /// free to go home (options.giver_home, when given) with the receiver there. No
