@@ -669,13 +669,14 @@ TEST(Manipulation, AnUpdatedPlannerPlansAsOneBuiltAnew)
 
 TEST(Manipulation, AnArmThatCannotPlaceHandsTheObjectToOneThatCan)
 {
-  // The two-table scene with the can 5 cm and the goal 12 cm nearer the MOVO's left
+  // The two-table scene with the can 5 cm and the goal 10 cm nearer the MOVO's left
   // side: by the graph's reach spheres the left arm reaches both, but it finds no place
   // at the goal; the sequence without it as the goal arm hands the can to the right arm.
+  // (With the goal 2 cm further left, the left arm places it on some seeds.)
   const ssg::World world =
       loadVariant("movo_two_tables", "movo_near_goal.yaml",
                   {{"pose: {xyz: [0.9, 0.5, 0.80]}", "pose: {xyz: [0.848, 0.420, 0.80]}"},
-                   {"goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.281, -0.473, 0.90]}"}});
+                   {"goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.300, -0.470, 0.90]}"}});
   for (std::uint64_t seed = 1; seed <= 3; ++seed)
   {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -701,6 +702,68 @@ TEST(Manipulation, AnArmThatCannotCarryTheObjectAloneHasItHandedOver)
   o.motion.time_limit = 0.5;
   expectPlannedAlongTheNext(world, world.scene().tasks.at(1), o, {"movo/right"}, {"movo/left", "movo/right"},
                             "failed first along movo/right: movo/right to the goal");
+}
+
+TEST(Manipulation, GraspsAndPlacesThatOnlyLateSeedsFindAreFound)
+{
+  // Objects and goals moved a few centimetres: on these seeds the pick's last grasp
+  // search or the place found its configuration only after the 120th random seed (the
+  // plan failed NO_IK_SOLUTION with 120).
+  struct Case
+  {
+    std::string scene, object_from, object_to, goal_from, goal_to;
+    std::size_t task;
+    std::vector<std::uint64_t> seeds;
+  };
+  const std::vector<Case> cases{
+      {"movo_two_tables", "pose: {xyz: [0.9, 0.5, 0.80]}", "pose: {xyz: [0.936, 0.486, 0.80]}",
+       "goal: {xyz: [0.4, -0.5, 0.90]}", "goal: {xyz: [0.363, -0.483, 0.90]}", 0, {2, 12, 18}},  // the grasp
+      {"movo_three_tables", "pose: {xyz: [0.3, 1.0, 0.84]}", "pose: {xyz: [0.364, 1.073, 0.84]}",
+       "goal: {xyz: [0.32, -0.6, 0.94]}", "goal: {xyz: [0.276, -0.617, 0.94]}", 1, {1, 13, 20}},  // the place
+  };
+  for (const auto& c : cases)
+  {
+    SCOPED_TRACE(c.scene);
+    const ssg::World world = loadVariant(c.scene, c.scene + "_late.yaml",
+                                         {{c.object_from, c.object_to}, {c.goal_from, c.goal_to}});
+    const auto& task = world.scene().tasks.at(c.task);
+    ssg::ManipulationPlanner planner(world);
+    for (const std::uint64_t seed : c.seeds)
+    {
+      SCOPED_TRACE("seed " + std::to_string(seed));
+      ssg::ManipulationOptions o;
+      o.motion.seed = seed;
+      const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+      EXPECT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+      if (tp.ok())
+        expectSoundPlan(world, tp, task.goal);
+    }
+  }
+}
+
+TEST(Manipulation, AGraspOrPlaceOutOfReachSaysSo)
+{
+  // Moved a few centimetres, inside the graph's reach spheres (an outer bound) but out
+  // of the arm's reach with a side grasp: the can on the MOVO scene, the soup can's goal
+  // on the grocery scene.
+  const ssg::World movo = loadVariant("movo_two_tables", "movo_far_can.yaml",
+                                      {{"pose: {xyz: [0.9, 0.5, 0.80]}", "pose: {xyz: [0.946, 0.458, 0.80]}"}});
+  const ssg::World grocery = loadVariant("grocery_four_arms", "grocery_far_goal.yaml",
+                                         {{"goal: {xyz: [-0.05, 0.9, 0.75]}", "goal: {xyz: [-0.040, 0.977, 0.75]}"}});
+  const std::vector<std::pair<const ssg::World*, std::string>> cases{
+      {&movo, "arm movo/left cannot grasp pringles and lift it: no collision-free configuration within its limits "
+              "grasps it"},
+      {&grocery, "arm movo/right cannot place soup_can at the goal: no collision-free configuration within its "
+                 "limits holds it there with its grasp"}};
+  for (const auto& [world, why] : cases)
+  {
+    SCOPED_TRACE(world->scene().name);
+    const auto& task = world->scene().tasks.at(0);
+    ssg::ManipulationPlanner planner(*world);
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, ssg::ManipulationOptions());
+    EXPECT_EQ(tp.code, ssg::TaskCode::NO_IK_SOLUTION) << tp.message;
+    EXPECT_NE(tp.message.find(why), std::string::npos) << tp.message;
+  }
 }
 
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)

@@ -657,7 +657,10 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
       ik.seed += 0x9E3779B97F4A7C15ULL;
     ik.free_roll = !box;
     ik.roll_center = side.inverse().translation();  // about the object's axis: its origin, in the tool frame
-    const int attempts = 2 * ik.restarts;  // in all, as for the two goals of any side
+    // In all, as for the two goals of any side; four times as many for the last search
+    // (with the pringles of the MOVO scene moved by up to 10 cm, 1 grasp in 200 plans was
+    // found after the 120th seed).
+    const int attempts = (fresh ? 8 : 2) * ik.restarts;
     bool found = false;
     for (const auto& goals : grasp_groups)
     {
@@ -685,11 +688,21 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     pick_approach = offObject(first, q, back(first, q), q_pre, {0.10});
   if (!pick_approach)
   {
-    if (!solvePick(q, lifts ? std::function<bool(const std::vector<double>&)>(liftable) : nullptr, !planar(first)))
+    int grasps = 0;  // collision-free configurations that grasp the object
+    const auto counted = [&](const std::vector<double>& g) {
+      ++grasps;
+      return !lifts || liftable(g);
+    };
+    if (!solvePick(q, counted, !planar(first)))
     {
       blocked.init.push_back(static_cast<int>(first));
+      const std::string why =
+          grasps == 0   ? "no collision-free configuration within its limits grasps it"
+          : grasps == 1 ? "the one configuration that grasps it cannot lift it straight up"
+                        : "of the " + std::to_string(grasps) +
+                              " configurations that grasp it, none can lift it straight up";
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[first].id + " cannot grasp " + object +
-                                                  (lifts ? " and lift it" : ""));
+                                                  (lifts ? " and lift it" : "") + ": " + why);
     }
     pick_approach = offObject(first, q, back(first, q), q_pre);
   }
@@ -965,9 +978,17 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     IkOptions ik = ikOptions(last);
     ik.then = home_[last];                   // where it goes after the place
     ik.roll_center = holding.translation();  // turning the object about its own axis
+    // Four times the other searches' random restarts: the places that only random seeds
+    // find are often found late, and a place missed ends the sequence (with the objects
+    // and goals of the MOVO and grocery scenes moved by up to 10 cm, 5 seeds each, 2
+    // places in 650 plans were found after the 120th seed; goals that 480 seeds do not
+    // reach, 8000 did not either).
+    ik.restarts *= 4;
     allowSupports(sup, true);
     const auto tm = Clock::now();
+    int holds = 0;  // collision-free configurations that hold the object at the goal
     const bool found = p.ik(bothWays(goal, holding.inverse()), here, ik, q, [&](const std::vector<double>& q_place) {
+      ++holds;
       allowSupports(sup, false);  // above the goal, clear of the support too
       const bool up = above(last, q_place, q_up);
       allowSupports(sup, true);
@@ -979,8 +1000,13 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     if (!found)
     {
       blocked.goal.push_back(static_cast<int>(last));
-      return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
-                                                  " at the goal");
+      const std::string why =
+          holds == 0   ? "no collision-free configuration within its limits holds it there with its grasp"
+          : holds == 1 ? "the one configuration that holds it there cannot lower it straight onto the goal"
+                       : "of the " + std::to_string(holds) +
+                             " configurations that hold it there, none can lower it straight onto the goal";
+      return finish(TaskCode::NO_IK_SOLUTION,
+                    "arm " + world_.arms()[last].id + " cannot place " + object + " at the goal: " + why);
     }
     if (!move(last, q_up, r))
     {
