@@ -63,9 +63,28 @@ def test_bad_scene_fails_with_file_key_and_reason(tmp_path):
     assert f"{bad}: robots[1].base_pose.xyz[1]: expected a finite number" in r.stderr
 
 
-def test_bad_arguments_print_usage():
-    r = run(DEVEL / "ssg_graph", "--scene")
-    assert r.returncode == 2 and "usage:" in r.stderr
+def test_bad_arguments_say_what_is_wrong_then_the_usage():
+    scene = TOP / "config" / "scenes" / "planar_3arm.yaml"
+    for args, why in [(["--scene"], "--scene needs a value"),
+                      ([], "--scene is missing"),
+                      (["--scene", scene, "--o-init", "0", "0"], "--o-init needs three finite numbers (x y z, m)"),
+                      (["--scene", scene, "--o-init", "0", "x", "0", "--o-goal", "1", "1", "0"],
+                       "--o-init needs three finite numbers (x y z, m)"),
+                      (["--scene", scene, "--o-goal", "0", "0", "nan"], "--o-goal needs three finite numbers"),
+                      (["--scene", scene, "--o-init", "0", "0", "0"], "--o-init needs --o-goal"),
+                      (["--scene", scene, "--sene", "x"], "unknown option --sene"),
+                      (["--scene", scene, "extra"], "unexpected argument 'extra'")]:
+        r = run(DEVEL / "ssg_graph", *args)
+        assert r.returncode == 2, (args, r.stderr)
+        assert f"ssg_graph: {why}" in r.stderr and "usage:" in r.stderr, (args, r.stderr)
+
+
+@pytest.mark.parametrize("tool", ["ssg_graph", "ssg_plan"])
+def test_help_prints_the_usage_and_the_options(tool):
+    for flag in ("--help", "-h"):
+        r = run(DEVEL / tool, flag)
+        assert r.returncode == 0 and r.stdout.startswith(f"usage: {tool} --scene FILE") and not r.stderr, r
+        assert "Exit code:" in r.stdout and "--robots-dir" in r.stdout, r.stdout
 
 
 def test_benchmark_runs_and_prints_its_table():

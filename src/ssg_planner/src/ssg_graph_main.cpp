@@ -1,5 +1,6 @@
 // ssg_graph: builds the D-SSG of a scene with no ROS master and prints the graph, and
 // for every task of the scene (or for --o-init/--o-goal) the arm sequence and meet points.
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -10,14 +11,26 @@
 
 namespace
 {
-int usage()
+const char* const kUsage =
+    "usage: ssg_graph --scene FILE [--robots-dir DIR] [--o-init X Y Z --o-goal X Y Z]\n"
+    "                 [--no-disturbances]\n";
+
+/// Bad arguments: what is wrong, then the usage; exit code 2.
+int usage(const std::string& why)
 {
-  std::cerr << "usage: ssg_graph --scene FILE [--robots-dir DIR] [--o-init X Y Z --o-goal X Y Z]\n"
-               "                 [--no-disturbances]\n"
-               "Prints the D-SSG of the scene, and the arm sequence and meet points of every task\n"
-               "(or of the query), then replays the scene's scripted disturbances and prints what\n"
-               "each changes.\n";
+  std::cerr << "ssg_graph: " << why << "\n" << kUsage;
   return 2;
+}
+
+/// --help: the usage and what the tool does, on stdout; exit code 0.
+int help()
+{
+  std::cout << kUsage
+            << "Prints the D-SSG of the scene, and the arm sequence and meet points of every task\n"
+               "(or of the query from --o-init to --o-goal, world frame, m), then replays the scene's\n"
+               "scripted disturbances and prints what each changes (not with --no-disturbances).\n"
+               "Exit code: 0, 1 a bad scene, 2 bad arguments.\n";
+  return 0;
 }
 }  // namespace
 
@@ -29,37 +42,46 @@ int main(int argc, char** argv)
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
+    // The next three arguments as a point; false when they are not three finite numbers.
     auto three = [&](std::vector<double>& v) {
       for (int k = 0; k < 3; ++k)
       {
+        if (i + 1 >= argc)
+          return false;
         char* end = nullptr;
-        v.push_back(std::strtod(argv[++i], &end));
-        if (!end || *end)
+        const char* text = argv[++i];
+        v.push_back(std::strtod(text, &end));
+        if (end == text || *end || !std::isfinite(v.back()))
           return false;
       }
       return true;
     };
-    if (a == "--scene" && i + 1 < argc)
-      scene = argv[++i];
-    else if (a == "--no-disturbances")
+    if (a == "--help" || a == "-h")
+      return help();
+    if (a == "--no-disturbances")
       disturbances = false;
-    else if (a == "--robots-dir" && i + 1 < argc)
-      robots_dir = argv[++i];
-    else if (a == "--o-init" && i + 3 < argc)
+    else if (a == "--scene" || a == "--robots-dir")
     {
-      if (!three(o_init))
-        return usage();
+      if (i + 1 >= argc)
+        return usage(a + " needs a value");
+      (a == "--scene" ? scene : robots_dir) = argv[++i];
     }
-    else if (a == "--o-goal" && i + 3 < argc)
+    else if (a == "--o-init" || a == "--o-goal")
     {
-      if (!three(o_goal))
-        return usage();
+      std::vector<double>& v = a == "--o-init" ? o_init : o_goal;
+      v.clear();
+      if (!three(v))
+        return usage(a + " needs three finite numbers (x y z, m)");
     }
+    else if (a.rfind("--", 0) == 0)
+      return usage("unknown option " + a);
     else
-      return usage();
+      return usage("unexpected argument '" + a + "'");
   }
-  if (scene.empty() || o_init.size() != o_goal.size())
-    return usage();
+  if (scene.empty())
+    return usage("--scene is missing");
+  if (o_init.empty() != o_goal.empty())
+    return usage(o_init.empty() ? "--o-goal needs --o-init" : "--o-init needs --o-goal");
   try
   {
     ssg::WorldOptions opts;
@@ -99,7 +121,8 @@ int main(int argc, char** argv)
       std::cout << "version " << version << " -> " << g.version() << "\n";
       ssg::printChanges(std::cout, g, ch);
       tasks();
-    }  }
+    }
+  }
   catch (const std::exception& e)
   {
     std::cerr << "ssg_graph: " << e.what() << "\n";

@@ -10,14 +10,34 @@
 
 namespace
 {
+const char* const kUsage =
+    "usage: ssg_plan --scene FILE [--task N|NAME] [--planner rrtconnect|rrtstar] [--seed S]\n"
+    "                [--time-limit T] [--baseline centralized] [--json OUT.json] [--robots-dir DIR]\n";
+
 /// Bad arguments: what is wrong, then the usage; exit code 2.
-int usage(const std::string& why = "")
+int usage(const std::string& why)
 {
-  if (!why.empty())
-    std::cerr << "ssg_plan: " << why << "\n";
-  std::cerr << "usage: ssg_plan --scene FILE [--task N|NAME] [--planner rrtconnect|rrtstar] [--seed S]\n"
-               "                [--time-limit T] [--baseline centralized] [--json OUT.json] [--robots-dir DIR]\n";
+  std::cerr << "ssg_plan: " << why << "\n" << kUsage;
   return 2;
+}
+
+/// --help: the usage and what the options do, on stdout; exit code 0.
+int help()
+{
+  std::cout << kUsage
+            << "Plans the scene's tasks (or the one given by its index or name) with no ROS master and prints\n"
+               "each one's result, arm sequence, meet points, legs and times.\n"
+               "  --scene FILE       the scene (config/scenes/*.yaml)\n"
+               "  --task N|NAME      only this task\n"
+               "  --planner P        rrtconnect (the default) or rrtstar, for every motion\n"
+               "  --seed S           random seed of the planners and the IK (default 1)\n"
+               "  --time-limit T     seconds per motion (default 1)\n"
+               "  --baseline centralized\n"
+               "                     every motion in the composite joint space of the sequence's arms\n"
+               "  --json OUT.json    writes the plan (the README gives its fields)\n"
+               "  --robots-dir DIR   the robot models (default: robots/ beside the scene's folder)\n"
+               "Exit code: 0 every task planned, 3 one failed, 1 a bad scene or task, 2 bad arguments.\n";
+  return 0;
 }
 }  // namespace
 
@@ -28,6 +48,8 @@ int main(int argc, char** argv)
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
+    if (a == "--help" || a == "-h")
+      return help();
     if (a.rfind("--", 0) != 0)
       return usage("unexpected argument '" + a + "'");
     if (i + 1 >= argc)

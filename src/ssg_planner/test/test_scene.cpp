@@ -194,6 +194,30 @@ TEST(Scene, DuplicateNames)
   expectError(replaced(VALID, "name: newbox", "name: box1"), "disturbances[1].body.name", "duplicate name");
 }
 
+TEST(Scene, AnUnknownModelSaysWhereModelsWereLookedFor)
+{
+  const std::string file = ssg_test::writeFile("models.yaml", VALID);
+  const auto error = [&](const std::string& robots_dir) {
+    try
+    {
+      ssg::loadScene(file, robots_dir);
+    }
+    catch (const std::exception& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string none = ssg_test::tempDir() + "/no_such_folder";
+  EXPECT_NE(error(none).find("robots[0].model: unknown model 'planar_arm' (no folder " + none + "; "),
+            std::string::npos)
+      << error(none);
+  const std::string empty = ssg_test::tempDir() + "/empty_models";
+  std::filesystem::create_directories(empty);
+  EXPECT_NE(error(empty).find("unknown model 'planar_arm' (no *.urdf.xacro in " + empty + ")"), std::string::npos)
+      << error(empty);
+}
+
 TEST(Scene, UnknownReferences)
 {
   expectError(replaced(VALID, "model: planar_arm\n    base_pose", "model: ur5\n    base_pose"), "robots[1].model",

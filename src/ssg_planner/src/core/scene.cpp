@@ -368,7 +368,14 @@ static Scene parseScene(const std::string& file, const std::string& robots_dir_a
         for (const auto& m : models)
           known += (known.empty() ? "" : ", ") + m;
       }
-      r.fail(p + ".model", "unknown model '" + rs.model + "' (known in " + robots_dir + ": " + known + ")");
+      const std::string where =
+          !fs::is_directory(robots_dir)
+              ? "no folder " + robots_dir +
+                    "; the models are looked for in robots/ beside the scene's folder, or where"
+                    " --robots-dir or the robots_dir parameter says"
+          : known.empty() ? "no *.urdf.xacro in " + robots_dir
+                          : "known in " + robots_dir + ": " + known;
+      r.fail(p + ".model", "unknown model '" + rs.model + "' (" + where + ")");
     }
     if (const auto a = n["args"])
     {
