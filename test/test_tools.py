@@ -1,6 +1,7 @@
 """Top-level tests of what a user runs from the shell: the robot models expand with the
 venv's xacro, ssg_graph (the demo's tool) answers every scene, bad scene files fail with
 the file, the key path and the reason, and the benchmark runs."""
+import json
 import os
 import re
 import subprocess
@@ -79,7 +80,7 @@ def test_bad_arguments_say_what_is_wrong_then_the_usage():
         assert f"ssg_graph: {why}" in r.stderr and "usage:" in r.stderr, (args, r.stderr)
 
 
-@pytest.mark.parametrize("tool", ["ssg_graph", "ssg_plan"])
+@pytest.mark.parametrize("tool", ["ssg_graph", "ssg_plan", "ssg_check_plan"])
 def test_help_prints_the_usage_and_the_options(tool):
     for flag in ("--help", "-h"):
         r = run(DEVEL / tool, flag)
@@ -92,3 +93,31 @@ def test_benchmark_runs_and_prints_its_table():
     assert r.returncode == 0, r.stderr
     rows = [l for l in r.stdout.splitlines() if re.match(r"\| (10|100) \|", l)]
     assert len(rows) == 2, r.stdout
+
+
+def test_check_plan_passes_a_plan_and_names_what_is_wrong_with_a_broken_one(tmp_path):
+    scene = TOP / "config" / "scenes" / "movo_two_tables.yaml"
+    plan = tmp_path / "plan.json"
+    r = run(DEVEL / "ssg_plan", "--scene", scene, "--json", plan)
+    assert r.returncode == 0, r.stderr
+    r = run(DEVEL / "ssg_check_plan", "--scene", scene, "--plan", plan)
+    assert r.returncode == 0 and r.stdout.startswith("task handoff (pringles): sound (12 legs, "), r.stdout + r.stderr
+    # The right arm's place put 2 cm lower (into the table), a retreat point past a limit.
+    doc = json.loads(plan.read_text())
+    legs = doc["tasks"][0]["legs"]
+    place = next(k for k, l in enumerate(legs) if l["purpose"] == "place")
+    retreat = next(k for k, l in enumerate(legs) if l["purpose"] == "retreat")
+    legs[retreat]["points"][2]["q"][0] = 99.0
+    doc["tasks"][0]["goal"]["xyz"][2] -= 0.02
+    broken = tmp_path / "broken.json"
+    broken.write_text(json.dumps(doc))
+    r = run(DEVEL / "ssg_check_plan", "--scene", scene, "--plan", broken)
+    assert r.returncode == 3, r.stdout + r.stderr
+    assert f"leg {retreat} (movo/left retreat): point 2 (t " in r.stdout and "outside the limits" in r.stdout, r.stdout
+    assert "the object is put down 0.020 m from its goal" in r.stdout, r.stdout
+    assert place  # (the place itself is sound: only the goal moved)
+    # A file that is not a plan: the key that is wrong.
+    del doc["tasks"][0]["legs"][1]["kind"]
+    broken.write_text(json.dumps(doc))
+    r = run(DEVEL / "ssg_check_plan", "--scene", scene, "--plan", broken)
+    assert r.returncode == 1 and f"{broken}: tasks[0].legs[1].kind: missing" in r.stderr, r.stderr

@@ -42,6 +42,7 @@ add_library(ssg_core
   src/core/graph.cpp
   src/core/manipulation.cpp
   src/core/meet_point_solver.cpp
+  src/core/plan_check.cpp
   src/core/reach.cpp
   src/core/report.cpp
   src/core/robot_model.cpp
@@ -78,13 +79,17 @@ target_link_libraries(ssg_graph ssg_core)
 add_executable(ssg_plan src/ssg_plan_main.cpp)
 target_link_libraries(ssg_plan ssg_core)
 
+add_executable(ssg_check_plan src/ssg_check_plan_main.cpp)
+target_link_libraries(ssg_check_plan ssg_core)
+
 add_executable(bench_plan bench/bench_plan.cpp)
 target_link_libraries(bench_plan ssg_core)
 
 add_executable(bench_graph bench/bench_graph.cpp)
 target_link_libraries(bench_graph ssg_core)
 
-install(TARGETS arm_planner_node bench_graph bench_plan dssg_node scene_obstacles_node ssg_core ssg_graph ssg_plan ssg_ros
+install(TARGETS arm_planner_node bench_graph bench_plan dssg_node scene_obstacles_node ssg_check_plan ssg_core ssg_graph
+  ssg_plan ssg_ros
   transfer_planner_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

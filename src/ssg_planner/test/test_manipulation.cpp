@@ -11,6 +11,7 @@
 #include "../bench/row_scenes.h"
 #include "../bench/voxelize.h"
 #include "ssg_core/manipulation.h"
+#include "ssg_core/plan_check.h"
 #include "test_helpers.h"
 
 namespace
@@ -58,165 +59,21 @@ ssg::World loadVariant(const std::string& scene, const std::string& name,
 }
 
 /// Replays @p tp in a fresh collision world of the scene (with @p voxels, those in place
-/// of its obstacles) and checks it.
+/// of its obstacles) and checks it (ssg::checkPlan); SSG's legs follow each other.
 void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eigen::Isometry3d& goal,
                      std::shared_ptr<const octomap::OcTree> voxels = nullptr)
 {
-  ssg::ManipulationPlanner replay(world, 0.0);  // its freshly built world, true shapes
-  ssg::CollisionWorld& cw = replay.collisionWorld();
+  ssg::PlanCheckOptions o;
   if (voxels)
-    ssg_bench::useVoxels(cw, world.graph().obstacles(), voxels);
-  const std::string owner = "object/" + tp.object;
-  // Contact with the object is the gripper's job; the two grippers meet at a handoff.
-  // (Granted again after every grasp and release, which change the object's pairs.)
-  auto grant = [&] {
-    for (std::size_t a = 0; a < world.arms().size(); ++a)
-      for (const auto& g : cw.gripperOwners(replay.collisionArm(a)))
-      {
-        cw.allow(g, owner);
-        for (std::size_t b = 0; b < world.arms().size(); ++b)
-          if (b != a)
-            for (const auto& h : cw.gripperOwners(replay.collisionArm(b)))
-              cw.allow(g, h);
-      }
-  };
-  grant();
-  std::map<int, std::vector<double>> at;  // each arm's configuration as the plan goes
-  for (std::size_t a = 0; a < world.arms().size(); ++a)
-    at[static_cast<int>(a)] = replay.home(a);
-  int holder = -1;
-  Eigen::Isometry3d held_in_tool = Eigen::Isometry3d::Identity();
-  std::size_t next_event = 0, meet = 0;
+    o.prepare = [&](ssg::CollisionWorld& cw) { ssg_bench::useVoxels(cw, world.graph().obstacles(), voxels); };
+  for (const auto& problem : ssg::checkPlan(world, tp, goal, o))
+    ADD_FAILURE() << problem;
   double last_end = 0.0;
   for (const auto& leg : tp.legs)
   {
-    SCOPED_TRACE(world.arms()[leg.arm].id + " " + leg.purpose);
-    const int arm = replay.collisionArm(leg.arm);
-    const auto& model = cw.armModel(arm);
-    const auto& tr = leg.trajectory;
-    ASSERT_GE(tr.q.size(), 1u);
-    EXPECT_GE(leg.start_time, last_end - 1e-9) << "legs overlap in time";
-    last_end = leg.start_time + tr.duration();
-    // The leg starts where the arm is.
-    for (std::size_t j = 0; j < model.dof(); ++j)
-      EXPECT_NEAR(tr.q.front()[j], at[leg.arm][j], 1e-9);
-    // Events up to the leg's start.
-    while (next_event < tp.events.size() && tp.events[next_event].time <= leg.start_time + 1e-9)
-    {
-      const auto& ev = tp.events[next_event++];
-      const int ca = replay.collisionArm(ev.arm);
-      if (ev.kind == ssg::GraspEvent::GRASP)
-      {
-        const Eigen::Isometry3d object_pose =
-            holder >= 0 ? cw.toolPose(replay.collisionArm(holder), at[holder]) * held_in_tool
-                        : world.objectPose(tp.object);
-        if (holder >= 0)
-        {
-          // A handoff: the object is where the plan says the meet point is.
-          ASSERT_LT(meet, tp.meet_points.size());
-          EXPECT_LT((object_pose.translation() - tp.meet_points[meet++]).norm(), 0.01);
-          cw.detach(replay.collisionArm(holder), false);
-        }
-        const Eigen::Isometry3d tool = cw.toolPose(ca, at[ev.arm]);
-        // The gripper holds the object where its plan grasp says (checked on its transfer legs).
-        held_in_tool = tool.inverse() * object_pose;
-        cw.removeObject(tp.object);
-        cw.attach(ca, tp.object, world.scene().object(tp.object)->shape, held_in_tool);
-        holder = ev.arm;
-      }
-      else if (ev.arm == holder && !cw.holding(ca))
-        holder = -1;
-      else if (ev.arm == holder)
-      {
-        const Eigen::Isometry3d put = cw.detach(ca, true);
-        EXPECT_LT((put.translation() - goal.translation()).norm(), 0.01) << "object not at its goal";
-        holder = -1;
-      }
-      grant();
-    }
-    if (leg.kind == ssg::Leg::TRANSFER)
-    {
-      EXPECT_EQ(holder, leg.arm) << "a transfer leg by an arm that holds nothing";
-      EXPECT_TRUE(leg.grasp.isApprox(held_in_tool, 1e-6)) << "the leg's grasp is not the one taken";
-    }
-    // The moving arm's gripper touches the object only on its straight moves onto and off
-    // it: on the way to a grasp that an approach ends, and on the way home after a back
-    // off, it keeps clear of it.
-    const std::size_t index = static_cast<std::size_t>(&leg - tp.legs.data());
-    auto neighbour = [&](int step) -> std::string {
-      for (auto k = static_cast<long>(index) + step; k >= 0 && k < static_cast<long>(tp.legs.size()); k += step)
-        if (tp.legs[static_cast<std::size_t>(k)].arm == leg.arm)
-          return tp.legs[static_cast<std::size_t>(k)].purpose;
-      return "";
-    };
-    const bool keep_clear = leg.kind == ssg::Leg::TRANSIT &&
-                            (((leg.purpose == "pick" || leg.purpose == "receive") && neighbour(1) == "approach") ||
-                             (leg.purpose == "retreat" && neighbour(-1) == "back off"));
-    if (keep_clear)
-      for (const auto& g : cw.gripperOwners(arm))
-        cw.allow(g, owner, false);
-    // Supports: lifting off and putting down touch the table.
-    const bool on_support = leg.purpose == "lift" || leg.purpose == "place";
-    std::vector<std::string> granted;
-    if (on_support)
-    {
-      std::vector<std::string> supports;
-      if (voxels)
-        supports.push_back("octree");
-      for (const auto& o : world.graph().obstacles())
-        supports.push_back("obstacle/" + o.id);
-      for (const auto& o : supports)
-        if (!cw.allowed(owner, o))
-        {
-          cw.allow(owner, o);
-          granted.push_back(o);
-        }
-    }
-    for (std::size_t k = 0; k < tr.q.size(); ++k)
-    {
-      EXPECT_TRUE(model.withinLimits(tr.q[k], 1e-9)) << "point " << k << " outside the limits";
-      if (k == 0)
-        continue;
-      const double dt = tr.t[k] - tr.t[k - 1];
-      ASSERT_GT(dt, 0.0);
-      double step = 0.0;
-      for (std::size_t j = 0; j < model.dof(); ++j)
-      {
-        const double d = std::abs(tr.q[k][j] - tr.q[k - 1][j]);
-        EXPECT_LE(d / dt, model.limits()[j].velocity * (1 + 1e-6)) << "joint " << j << " too fast";
-        step = std::max(step, d);
-      }
-      const int n = std::max(1, static_cast<int>(std::ceil(step / 0.005)));
-      for (int i = 1; i <= n; ++i)
-      {
-        std::vector<double> q(model.dof());
-        for (std::size_t j = 0; j < q.size(); ++j)
-          q[j] = tr.q[k - 1][j] + (tr.q[k][j] - tr.q[k - 1][j]) * i / n;
-        const auto c = cw.contacts(arm, q);
-        ASSERT_TRUE(c.empty()) << "contact " << c.front().first << " - " << c.front().second << " at t "
-                               << leg.start_time + tr.t[k];
-      }
-    }
-    for (const auto& g : granted)
-      cw.allow(owner, g, false);
-    if (keep_clear)
-      grant();
-    at[leg.arm] = tr.q.back();
-    cw.setConfiguration(arm, at[leg.arm]);
+    EXPECT_GE(leg.start_time, last_end - 1e-9) << "legs overlap in time: " << leg.purpose;
+    last_end = leg.start_time + leg.trajectory.duration();
   }
-  // The last release puts the object at its goal.
-  while (next_event < tp.events.size())
-  {
-    const auto& ev = tp.events[next_event++];
-    if (ev.kind == ssg::GraspEvent::RELEASE && ev.arm == holder)
-    {
-      const Eigen::Isometry3d put = cw.detach(replay.collisionArm(ev.arm), true);
-      EXPECT_LT((put.translation() - goal.translation()).norm(), 0.01) << "object not at its goal";
-      holder = -1;
-    }
-  }
-  EXPECT_EQ(holder, -1) << "the object was never put down";
-  EXPECT_EQ(meet, tp.meet_points.size());
 }
 
 /// Plans task @p task of @p world with every motion by RRT* (@p time_limit s each), seeds
@@ -764,6 +621,163 @@ TEST(Manipulation, AGraspOrPlaceOutOfReachSaysSo)
     EXPECT_EQ(tp.code, ssg::TaskCode::NO_IK_SOLUTION) << tp.message;
     EXPECT_NE(tp.message.find(why), std::string::npos) << tp.message;
   }
+}
+
+/// Whether one of @p problems says @p what.
+bool says(const std::vector<std::string>& problems, const std::string& what)
+{
+  return std::any_of(problems.begin(), problems.end(),
+                     [&](const std::string& p) { return p.find(what) != std::string::npos; });
+}
+
+TEST(PlanCheck, FindsWhatIsWrongWithAPlan)
+{
+  // A sound MOVO plan, then the same plan broken in one way at a time: each is named.
+  const ssg::World world = load("movo_two_tables");
+  const auto& task = world.scene().tasks.at(0);
+  ssg::ManipulationPlanner planner(world);
+  const ssg::TaskPlan sound = planner.plan(task.object, task.goal, ssg::ManipulationOptions());
+  ASSERT_TRUE(sound.ok()) << sound.message;
+  const auto none = ssg::checkPlan(world, sound, task.goal);
+  EXPECT_TRUE(none.empty()) << none.front();
+  const auto leg = [&](ssg::TaskPlan& tp, const std::string& purpose) -> ssg::Leg& {
+    for (auto& l : tp.legs)
+      if (l.purpose == purpose)
+        return l;
+    ADD_FAILURE() << "no leg " << purpose;
+    return tp.legs.front();
+  };
+  const auto check = [&](const ssg::TaskPlan& tp, const std::string& what,
+                         const Eigen::Isometry3d& goal, const ssg::PlanCheckOptions& o = {}) {
+    const auto problems = ssg::checkPlan(world, tp, goal, o);
+    EXPECT_TRUE(says(problems, what)) << "expected '" << what << "', got " << problems.size() << " problems"
+                                      << (problems.empty() ? std::string() : ": " + problems.front());
+  };
+  {
+    ssg::TaskPlan tp = sound;  // a point past a joint limit
+    auto& l = leg(tp, "retreat");
+    const std::size_t mid = l.trajectory.q.size() / 2;
+    l.trajectory.q[mid][1] = planner.collisionWorld().armModel(planner.collisionArm(l.arm)).limits()[1].upper + 0.1;
+    check(tp, "(movo/left retreat): point " + std::to_string(mid) + " (t ", task.goal);
+  }
+  {
+    ssg::TaskPlan tp = sound;  // twice as fast
+    for (double& t : leg(tp, "pick").trajectory.t)
+      t *= 0.5;
+    check(tp, "(movo/left pick): a joint is faster than its velocity limit", task.goal);
+  }
+  {
+    ssg::TaskPlan tp = sound;  // a jump between legs
+    for (auto& q : leg(tp, "lift").trajectory.q)
+      q[0] += 0.05;
+    check(tp, "(movo/left lift): starts 0.050000 rad from where its arm is", task.goal);
+  }
+  {
+    ssg::TaskPlan tp = sound;  // the meet point 5 cm off
+    tp.meet_points[0].z() += 0.05;
+    check(tp, "the object is 0.050 m from meet point 0", task.goal);
+  }
+  // The goal 3 cm off; the object never put down.
+  check(sound, "the object is put down 0.030 m from its goal",
+        Eigen::Translation3d(0.0, 0.03, 0.0) * task.goal);
+  {
+    ssg::TaskPlan tp = sound;
+    tp.events.pop_back();
+    check(tp, "the object is never put down", task.goal);
+  }
+  {
+    // A box where the giver hands over: its way there and the receiver's touch it.
+    ssg::PlanCheckOptions o;
+    o.prepare = [&](ssg::CollisionWorld& cw) {
+      cw.addObstacle({"in_the_way", {ssg::Shape::BOX, {0.3, 0.3, 0.3}}, Eigen::Isometry3d(
+                                                                         Eigen::Translation3d(sound.meet_points[0]))});
+    };
+    check(sound, "(movo/left to meet point): contact ", task.goal, o);
+  }
+}
+
+TEST(PlanCheck, EventsFromLegsAreThePlannersAndAPlanFileReadsBackAsPlanned)
+{
+  // A plan file holds no events: they follow from the legs, as the planner records them.
+  for (const std::string scene : {"movo_two_tables", "grocery_four_arms", "planar_6arm"})
+  {
+    SCOPED_TRACE(scene);
+    const ssg::World world = load(scene);
+    ssg::ManipulationPlanner planner(world);
+    std::vector<ssg::TaskPlan> plans;
+    std::vector<Eigen::Isometry3d> goals;
+    for (const auto& t : world.scene().tasks)
+    {
+      plans.push_back(planner.plan(t.object, t.goal, ssg::ManipulationOptions()));
+      goals.push_back(t.goal);
+      ASSERT_TRUE(plans.back().ok()) << plans.back().message;
+      const auto events = ssg::eventsFromLegs(plans.back());
+      ASSERT_EQ(events.size(), plans.back().events.size());
+      for (std::size_t k = 0; k < events.size(); ++k)
+      {
+        EXPECT_EQ(events[k].kind, plans.back().events[k].kind) << k;
+        EXPECT_EQ(events[k].arm, plans.back().events[k].arm) << k;
+        EXPECT_NEAR(events[k].time, plans.back().events[k].time, 1e-9) << k;
+      }
+    }
+    ssg::Schedule schedule;
+    schedule.offsets.assign(plans.size(), 0.0);
+    schedule.concurrent.assign(plans.size(), false);
+    const std::string file =
+        ssg_test::writeFile(scene + "_plan.json", ssg::planJson(world, planner, plans, goals, schedule));
+    const auto read = ssg::readPlanFile(world, file);
+    ASSERT_EQ(read.size(), plans.size());
+    ssg::PlanCheckOptions o;  // (9 significant digits)
+    o.limit_tolerance = 1e-7;
+    o.velocity_tolerance = 1e-3;
+    for (std::size_t i = 0; i < plans.size(); ++i)
+    {
+      const ssg::TaskPlan& tp = read[i].plan;
+      EXPECT_TRUE(tp.ok());
+      EXPECT_EQ(tp.sequence, plans[i].sequence);
+      ASSERT_EQ(tp.legs.size(), plans[i].legs.size());
+      for (std::size_t k = 0; k < tp.legs.size(); ++k)
+      {
+        EXPECT_EQ(tp.legs[k].arm, plans[i].legs[k].arm);
+        EXPECT_EQ(tp.legs[k].purpose, plans[i].legs[k].purpose);
+        EXPECT_NEAR(tp.legs[k].start_time, plans[i].legs[k].start_time, 1e-6);
+        ASSERT_EQ(tp.legs[k].trajectory.q.size(), plans[i].legs[k].trajectory.q.size());
+        EXPECT_TRUE(tp.legs[k].grasp.isApprox(plans[i].legs[k].grasp, 1e-6));
+      }
+      EXPECT_EQ(tp.events.size(), plans[i].events.size());
+      for (const auto& problem : ssg::checkPlan(world, tp, read[i].goal, o))
+        ADD_FAILURE() << problem;
+    }
+  }
+}
+
+TEST(PlanCheck, ABadPlanFileNamesTheKey)
+{
+  const ssg::World world = load("planar_3arm");
+  const std::string plan = R"({"tasks": [{"name": "t", "object": "puck", "goal": {"xyz": [0, 0, 0], "rpy": [0, 0, 0]},
+    "result": "SUCCESS", "legs": [{"arm": "r1/arm", "kind": "transit", "points": [{"t": 0, "q": [0.1]}]}]}]})";
+  const auto error = [&](const std::string& from, const std::string& to) {
+    std::string text = plan;
+    text.replace(text.find(from), from.size(), to);
+    try
+    {
+      ssg::readPlanFile(world, ssg_test::writeFile("bad_plan.json", text));
+    }
+    catch (const std::exception& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("r1/arm", "r9/arm").find("bad_plan.json: tasks[0].legs[0].arm: no arm 'r9/arm' in the scene"),
+            std::string::npos);
+  EXPECT_EQ(error("r1/arm", "r1/arm"), "no error");
+  EXPECT_NE(error("[0.1]", "[0.1, 0.2]").find("tasks[0].legs[0].points[0].q: expected 1 number"), std::string::npos)
+      << error("[0.1]", "[0.1, 0.2]");
+  EXPECT_NE(error("\"transit\"", "\"fly\"").find("tasks[0].legs[0].kind: expected transit or transfer"),
+            std::string::npos);
+  EXPECT_NE(error("\"SUCCESS\"", "\"WIN\"").find("tasks[0].result: not a result code: 'WIN'"), std::string::npos);
+  EXPECT_NE(error("\"object\": \"puck\", ", "").find("tasks[0].object: missing"), std::string::npos);
 }
 
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)

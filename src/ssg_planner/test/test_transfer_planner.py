@@ -34,9 +34,10 @@ class TestTransferPlanner(unittest.TestCase):
 
     def test_goals_sent_together_are_all_planned(self):
         clients = [self.client() for _ in range(3)]
-        for i, c in enumerate(clients):
-            c.send_goal(goal(seed=i + 1))
-        for c in clients:
+        goals = [goal(seed=i + 1) for i in range(3)]
+        for c, g in zip(clients, goals):
+            c.send_goal(g)
+        for c, g in zip(clients, goals):
             self.assertTrue(wait_done(c, 90), "no result")
             self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_goal_status_text())
             res = c.get_result()
@@ -48,7 +49,7 @@ class TestTransferPlanner(unittest.TestCase):
             for leg in res.plan.legs:
                 self.assertEqual(len(leg.trajectory.joint_names), 1)
                 self.assertGreaterEqual(len(leg.trajectory.points), 1)
-            check_plan(self, res.plan)
+            check_plan(self, res.plan, g)
 
     def test_feedback_names_each_stage(self):
         # (Read from the feedback topic itself: a client drops feedback that it gets after

@@ -29,13 +29,14 @@ class TestRemoteArmPlanners(unittest.TestCase):
 
     def test_remote_legs_equal_local_legs(self):
         for seed in (1, 2):
-            remote_state, remote = self.run_goal("plan_transfer", goal(seed))
-            local_state, local = self.run_goal("local/plan_transfer", goal(seed))
+            g = goal(seed)
+            remote_state, remote = self.run_goal("plan_transfer", g)
+            local_state, local = self.run_goal("local/plan_transfer", g)
             self.assertEqual(local_state, GoalStatus.SUCCEEDED, local.message)
             self.assertEqual(remote_state, GoalStatus.SUCCEEDED, remote.message)
             self.assertEqual(remote.result.val, ResultCode.SUCCESS)
-            check_plan(self, remote.plan)
-            check_plan(self, local.plan)
+            check_plan(self, remote.plan, g)
+            check_plan(self, local.plan, g)
             self.assertEqual(remote.plan.arm_sequence, local.plan.arm_sequence)
             self.assertEqual(len(remote.plan.legs), len(local.plan.legs))
             # The same legs between the same configurations (grasps, meet points and place

@@ -1,12 +1,15 @@
 """PlanTransfer goals for the rostests, a client for them, waits, and a re-check of the
 plans they get."""
+import json
 import math
+import subprocess
+import tempfile
 
 import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Pose
-from ssg_msgs.msg import PlanTransferAction, PlanTransferGoal
+from ssg_msgs.msg import ManipulationLeg, PlanTransferAction, PlanTransferGoal
 
 TERMINAL = (GoalStatus.SUCCEEDED, GoalStatus.ABORTED, GoalStatus.PREEMPTED, GoalStatus.RECALLED,
             GoalStatus.REJECTED)
@@ -49,10 +52,39 @@ def wait_done(client, timeout):
     return wait_until(lambda: client.get_state() in TERMINAL and client.get_result() is not None, timeout)
 
 
-def check_plan(test, plan):
+def pose_dict(pose):
+    """A geometry_msgs/Pose as the plan file's {"xyz", "rpy"} (URDF roll, pitch, yaw)."""
+    q = pose.orientation
+    roll = math.atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x * q.x + q.y * q.y))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (q.w * q.y - q.z * q.x))))
+    yaw = math.atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z))
+    return {"xyz": [pose.position.x, pose.position.y, pose.position.z], "rpy": [roll, pitch, yaw]}
+
+
+def plan_file(plan, goal):
+    """A received plan (ssg_msgs/ManipulationPlan) for the PlanTransfer goal `goal`, as the
+    JSON of ssg_plan --json (the fields ssg_check_plan reads)."""
+    legs = []
+    for leg in plan.legs:
+        d = {"arm": leg.arm, "kind": "transfer" if leg.kind == ManipulationLeg.TRANSFER else "transit",
+             "purpose": leg.purpose, "joint_names": list(leg.trajectory.joint_names),
+             "points": [{"t": leg.start_time + p.time_from_start.to_sec(), "q": list(p.positions)}
+                        for p in leg.trajectory.points]}
+        if leg.kind == ManipulationLeg.TRANSFER:
+            d["grasp"] = pose_dict(leg.grasp)
+        legs.append(d)
+    return {"tasks": [{"name": "received", "object": plan.object, "goal": pose_dict(goal.goal), "result": "SUCCESS",
+                       "arm_sequence": list(plan.arm_sequence),
+                       "meet_points": [[p.x, p.y, p.z] for p in plan.meet_points], "legs": legs}]}
+
+
+def check_plan(test, plan, goal, scene=None):
     """Re-checks a plan as received: each leg's times rise from 0 and its values are
     finite, legs follow each other without overlap, and each arm starts each leg where its
-    previous leg ended."""
+    previous leg ended; then ssg_check_plan replays it in the scene the transfer planner
+    loaded (`scene`, else its parameter): within the joint and velocity limits, free of
+    contact at fine interpolation, the object at each meet point and at the goal `goal`
+    (the PlanTransfer goal sent)."""
     test.assertTrue(plan.legs, "a plan without legs")
     end, last = 0.0, {}
     for k, leg in enumerate(plan.legs):
@@ -71,3 +103,11 @@ def check_plan(test, plan):
             for x, y in zip(points[0].positions, last[leg.arm]):
                 test.assertAlmostEqual(x, y, places=6, msg=what + " starts where its arm is not")
         last[leg.arm] = points[-1].positions
+    scene = scene or rospy.get_param("/transfer_planner/scene")
+    with tempfile.NamedTemporaryFile("w", suffix=".json", prefix="received_plan_") as f:
+        json.dump(plan_file(plan, goal), f)
+        f.flush()
+        r = subprocess.run(["rosrun", "ssg_planner", "ssg_check_plan", "--scene", scene, "--plan", f.name],
+                           capture_output=True, text=True, timeout=120)
+    test.assertEqual(r.returncode, 0, "ssg_check_plan: " + r.stdout + r.stderr)
+    test.assertIn("sound", r.stdout)

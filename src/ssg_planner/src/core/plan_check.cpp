@@ -1,0 +1,550 @@
+#include "ssg_core/plan_check.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "ssg_core/geometry.h"
+
+namespace ssg
+{
+namespace
+{
+std::string fixed(double v, int digits = 3)
+{
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+double legEnd(const Leg& leg)
+{
+  return leg.start_time + leg.trajectory.duration();
+}
+
+/// The legs' indices by start time (plan order among equal starts).
+std::vector<std::size_t> byStart(const TaskPlan& plan)
+{
+  std::vector<std::size_t> order(plan.legs.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return plan.legs[a].start_time < plan.legs[b].start_time; });
+  return order;
+}
+
+/// Leg @p leg's configuration at plan time @p t (within the leg), linear between points.
+std::vector<double> along(const Leg& leg, double t)
+{
+  const Trajectory& tr = leg.trajectory;
+  const double local = t - leg.start_time;
+  std::size_t k = 1;
+  while (k < tr.t.size() && tr.t[k] < local)
+    ++k;
+  if (k >= tr.t.size())
+    return tr.q.back();
+  const double f = std::clamp((local - tr.t[k - 1]) / std::max(1e-12, tr.t[k] - tr.t[k - 1]), 0.0, 1.0);
+  std::vector<double> q(tr.q[k].size());
+  for (std::size_t j = 0; j < q.size(); ++j)
+    q[j] = tr.q[k - 1][j] + f * (tr.q[k][j] - tr.q[k - 1][j]);
+  return q;
+}
+}  // namespace
+
+std::vector<GraspEvent> eventsFromLegs(const TaskPlan& plan)
+{
+  std::vector<GraspEvent> events;
+  std::map<int, double> last_end;  // each arm's legs so far: where the last one ended
+  int holder = -1;
+  double let_go = 0.0;  // the end of the holder's last transfer leg
+  for (std::size_t k : byStart(plan))
+  {
+    const Leg& leg = plan.legs[k];
+    if (leg.kind == Leg::TRANSFER && leg.arm != holder)
+    {
+      const auto before = last_end.find(leg.arm);
+      const double t = before != last_end.end() ? before->second : leg.start_time;
+      events.push_back({GraspEvent::GRASP, leg.arm, t});
+      if (holder >= 0)
+        events.push_back({GraspEvent::RELEASE, holder, t});
+      holder = leg.arm;
+    }
+    if (leg.kind == Leg::TRANSFER)
+      let_go = legEnd(leg);
+    last_end[leg.arm] = legEnd(leg);
+  }
+  if (holder >= 0)
+    events.push_back({GraspEvent::RELEASE, holder, let_go});
+  std::stable_sort(events.begin(), events.end(),
+                   [](const GraspEvent& a, const GraspEvent& b) { return a.time < b.time; });
+  return events;
+}
+
+std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, const Eigen::Isometry3d& goal,
+                                   const PlanCheckOptions& o)
+{
+  std::vector<std::string> problems;
+  const BodySpec* body = world.scene().object(plan.object);
+  if (!body)
+    return {"the scene has no object '" + plan.object + "'"};
+  ManipulationPlanner replay(world, 0.0);  // freshly built: arms home, true shapes
+  CollisionWorld& cw = replay.collisionWorld();
+  if (o.prepare)
+    o.prepare(cw);
+  const std::size_t n_arms = world.arms().size();
+  const std::string owner = "object/" + plan.object;
+  auto name = [&](std::size_t k) {
+    const Leg& leg = plan.legs[k];
+    const std::string arm = leg.arm >= 0 && static_cast<std::size_t>(leg.arm) < n_arms
+                                ? world.arms()[static_cast<std::size_t>(leg.arm)].id
+                                : "arm " + std::to_string(leg.arm);
+    return "leg " + std::to_string(k) + " (" + arm + " " + leg.purpose + ")";
+  };
+
+  // Each leg alone: its arm, its points, the limits.
+  bool whole = true;  // every leg can be replayed
+  for (std::size_t k = 0; k < plan.legs.size(); ++k)
+  {
+    const Leg& leg = plan.legs[k];
+    if (leg.arm < 0 || static_cast<std::size_t>(leg.arm) >= n_arms)
+    {
+      problems.push_back(name(k) + ": no such arm");
+      whole = false;
+      continue;
+    }
+    const ArmModel& model = cw.armModel(replay.collisionArm(static_cast<std::size_t>(leg.arm)));
+    const Trajectory& tr = leg.trajectory;
+    bool sized = !tr.q.empty() && tr.q.size() == tr.t.size();
+    for (const auto& q : tr.q)
+      sized = sized && q.size() == model.dof();
+    if (!sized)
+    {
+      problems.push_back(name(k) + ": no points, or points of the wrong size (" + std::to_string(model.dof()) +
+                         " joints)");
+      whole = false;
+      continue;
+    }
+    if (std::abs(tr.t.front()) > 1e-9)
+      problems.push_back(name(k) + ": its first point is not at its start");
+    for (std::size_t p = 0; p < tr.q.size(); ++p)
+    {
+      const double t = leg.start_time + tr.t[p];
+      bool finite = std::isfinite(tr.t[p]);
+      for (double v : tr.q[p])
+        finite = finite && std::isfinite(v);
+      if (!finite)
+      {
+        problems.push_back(name(k) + ": point " + std::to_string(p) + " is not finite");
+        whole = false;
+        break;
+      }
+      if (!model.withinLimits(tr.q[p], o.limit_tolerance))
+      {
+        problems.push_back(name(k) + ": point " + std::to_string(p) + " (t " + fixed(t) + " s) is outside the limits");
+        break;
+      }
+      if (p == 0)
+        continue;
+      const double dt = tr.t[p] - tr.t[p - 1];
+      if (!(dt > 0.0))
+      {
+        problems.push_back(name(k) + ": its times do not rise at point " + std::to_string(p));
+        whole = false;
+        break;
+      }
+      bool slow = true;
+      for (std::size_t j = 0; j < model.dof() && slow; ++j)
+        slow = std::abs(tr.q[p][j] - tr.q[p - 1][j]) / dt <= model.limits()[j].velocity * (1 + o.velocity_tolerance);
+      if (!slow)
+      {
+        problems.push_back(name(k) + ": a joint is faster than its velocity limit before point " +
+                           std::to_string(p) + " (t " + fixed(t) + " s)");
+        break;
+      }
+    }
+  }
+  if (!whole)
+    return problems;
+
+  // Each arm starts each leg where it is, and moves in one leg at a time.
+  const std::vector<std::size_t> order = byStart(plan);
+  {
+    std::vector<std::vector<double>> at(n_arms);
+    std::vector<double> free_from(n_arms, 0.0);
+    for (std::size_t a = 0; a < n_arms; ++a)
+      at[a] = replay.home(a);
+    for (std::size_t k : order)
+    {
+      const Leg& leg = plan.legs[k];
+      const auto a = static_cast<std::size_t>(leg.arm);
+      double off = 0.0;
+      for (std::size_t j = 0; j < at[a].size(); ++j)
+        off = std::max(off, std::abs(leg.trajectory.q.front()[j] - at[a][j]));
+      if (off > o.limit_tolerance)
+        problems.push_back(name(k) + ": starts " + fixed(off, 6) + " rad from where its arm is");
+      if (leg.start_time < free_from[a] - 1e-9)
+        problems.push_back(name(k) + ": starts before its arm's leg before it ends");
+      at[a] = leg.trajectory.q.back();
+      free_from[a] = legEnd(leg);
+    }
+  }
+
+  // The replay in time: every moment where a leg has a point, a grasp or a release is a
+  // knot; between two knots each moving arm goes straight in joint space, checked every
+  // `resolution` rad with the others where they are then.
+  std::vector<double> knots;
+  for (const Leg& leg : plan.legs)
+    for (double t : leg.trajectory.t)
+      knots.push_back(leg.start_time + t);
+  for (const GraspEvent& ev : plan.events)
+    knots.push_back(ev.time);
+  std::sort(knots.begin(), knots.end());
+  knots.erase(std::unique(knots.begin(), knots.end(), [](double a, double b) { return b - a < 1e-9; }),
+              knots.end());
+
+  // Contact with the object is the grippers' job, and the two grippers meet at a handoff
+  // (granted again after each grasp and release, which change the object's pairs).
+  auto grant = [&] {
+    for (std::size_t a = 0; a < n_arms; ++a)
+      for (const auto& g : cw.gripperOwners(replay.collisionArm(a)))
+      {
+        cw.allow(g, owner);
+        for (std::size_t b = 0; b < n_arms; ++b)
+          if (b != a)
+            for (const auto& h : cw.gripperOwners(replay.collisionArm(b)))
+              cw.allow(g, h);
+      }
+  };
+  grant();
+  std::vector<std::string> supports;  // what lifting off and putting down touch
+  for (const auto& ob : world.graph().obstacles())
+    supports.push_back("obstacle/" + ob.id);
+  supports.push_back("octree");
+  // The next leg of the same arm after leg k (its purpose), and the one before.
+  auto neighbour = [&](std::size_t k, int step) -> std::string {
+    const auto at = std::find(order.begin(), order.end(), k) - order.begin();
+    for (long i = at + step; i >= 0 && i < static_cast<long>(order.size()); i += step)
+      if (plan.legs[order[static_cast<std::size_t>(i)]].arm == plan.legs[k].arm)
+        return plan.legs[order[static_cast<std::size_t>(i)]].purpose;
+    return "";
+  };
+
+  int holder = -1;
+  Eigen::Isometry3d held_in_tool = Eigen::Isometry3d::Identity();
+  std::size_t next_event = 0, meet = 0;
+  std::set<std::size_t> started, failed;
+  auto apply = [&](const GraspEvent& ev) {
+    const int ca = replay.collisionArm(static_cast<std::size_t>(ev.arm));
+    if (ev.kind == GraspEvent::GRASP)
+    {
+      const Eigen::Isometry3d object_pose =
+          holder >= 0 ? cw.toolPose(replay.collisionArm(static_cast<std::size_t>(holder)),
+                                    cw.configuration(replay.collisionArm(static_cast<std::size_t>(holder)))) *
+                            held_in_tool
+                      : world.objectPose(plan.object);
+      if (holder >= 0)
+      {
+        // A handoff: the object is where the plan says the meet point is.
+        if (meet >= plan.meet_points.size())
+          problems.push_back("a handoff at t " + fixed(ev.time) + " s that the plan's meet points do not list");
+        else if ((object_pose.translation() - plan.meet_points[meet]).norm() > o.object_tolerance)
+          problems.push_back("at the handoff at t " + fixed(ev.time) + " s the object is " +
+                             fixed((object_pose.translation() - plan.meet_points[meet]).norm()) +
+                             " m from meet point " + std::to_string(meet));
+        ++meet;
+        cw.detach(replay.collisionArm(static_cast<std::size_t>(holder)), false);
+      }
+      held_in_tool = cw.toolPose(ca, cw.configuration(ca)).inverse() * object_pose;
+      cw.removeObject(plan.object);
+      cw.attach(ca, plan.object, body->shape, held_in_tool);
+      holder = ev.arm;
+    }
+    else if (ev.arm == holder)
+    {
+      const Eigen::Isometry3d put = cw.detach(ca, true);
+      if ((put.translation() - goal.translation()).norm() > o.object_tolerance)
+        problems.push_back("the object is put down " + fixed((put.translation() - goal.translation()).norm()) +
+                           " m from its goal (t " + fixed(ev.time) + " s)");
+      holder = -1;
+    }
+    grant();
+  };
+  for (std::size_t i = 0; i < knots.size(); ++i)
+  {
+    const double t0 = knots[i];
+    while (next_event < plan.events.size() && plan.events[next_event].time <= t0 + 1e-9)
+      apply(plan.events[next_event++]);
+    if (i + 1 == knots.size())
+      break;
+    const double t1 = knots[i + 1];
+    // The legs that move over [t0, t1], where their arms are at each end.
+    std::vector<std::size_t> moving;
+    std::vector<std::vector<double>> q0, q1;
+    double step = 0.0;
+    for (std::size_t k = 0; k < plan.legs.size(); ++k)
+    {
+      const Leg& leg = plan.legs[k];
+      if (leg.start_time > t0 + 1e-9 || legEnd(leg) < t1 - 1e-9)
+        continue;
+      if (started.insert(k).second && leg.kind == Leg::TRANSFER)
+      {
+        if (holder != leg.arm)
+          problems.push_back(name(k) + ": a transfer leg by an arm that does not hold the object");
+        else if (!leg.grasp.isApprox(held_in_tool, 1e-6))
+          problems.push_back(name(k) + ": its grasp is not where the gripper took the object");
+      }
+      moving.push_back(k);
+      q0.push_back(along(leg, t0));
+      q1.push_back(along(leg, t1));
+      for (std::size_t j = 0; j < q0.back().size(); ++j)
+        step = std::max(step, std::abs(q1.back()[j] - q0.back()[j]));
+    }
+    // The moving arm's gripper touches the object only on its straight moves onto and
+    // off it: on the way to a grasp that an approach ends, and on the way home after a
+    // back off, it keeps clear of it. Lifting off and putting down touch the support.
+    std::vector<std::string> forbidden, granted;
+    for (std::size_t k : moving)
+    {
+      const Leg& leg = plan.legs[k];
+      const bool keep_clear = leg.kind == Leg::TRANSIT &&
+                              (((leg.purpose == "pick" || leg.purpose == "receive") && neighbour(k, 1) == "approach") ||
+                               (leg.purpose == "retreat" && neighbour(k, -1) == "back off"));
+      if (keep_clear)
+        for (const auto& g : cw.gripperOwners(replay.collisionArm(static_cast<std::size_t>(leg.arm))))
+        {
+          cw.allow(g, owner, false);
+          forbidden.push_back(g);
+        }
+      if (leg.purpose == "lift" || leg.purpose == "place")
+        for (const auto& s : supports)
+          if (!cw.allowed(owner, s))
+          {
+            cw.allow(owner, s);
+            granted.push_back(s);
+          }
+    }
+    const int n = std::max(1, static_cast<int>(std::ceil(step / o.resolution)));
+    for (int s = 1; s <= n && !moving.empty(); ++s)
+    {
+      std::vector<std::vector<double>> q(moving.size());
+      for (std::size_t m = 0; m < moving.size(); ++m)
+      {
+        q[m].resize(q0[m].size());
+        for (std::size_t j = 0; j < q[m].size(); ++j)
+          q[m][j] = q0[m][j] + (q1[m][j] - q0[m][j]) * s / n;
+        cw.setConfiguration(replay.collisionArm(static_cast<std::size_t>(plan.legs[moving[m]].arm)), q[m]);
+      }
+      for (std::size_t m = 0; m < moving.size(); ++m)
+      {
+        const std::size_t k = moving[m];
+        if (failed.count(k))
+          continue;
+        const auto c = cw.contacts(replay.collisionArm(static_cast<std::size_t>(plan.legs[k].arm)), q[m]);
+        if (!c.empty())
+        {
+          failed.insert(k);
+          problems.push_back(name(k) + ": contact " + c.front().first + " - " + c.front().second + " at t " +
+                             fixed(t0 + (t1 - t0) * s / n) + " s");
+        }
+      }
+    }
+    for (const auto& g : forbidden)
+      cw.allow(g, owner);
+    for (const auto& s : granted)
+      cw.allow(owner, s, false);
+  }
+  while (next_event < plan.events.size())
+    apply(plan.events[next_event++]);
+  if (holder >= 0)
+    problems.push_back("the object is never put down");
+  if (meet != plan.meet_points.size())
+    problems.push_back("the plan lists " + std::to_string(plan.meet_points.size()) + " meet points but hands over " +
+                       std::to_string(meet) + " times");
+  return problems;
+}
+
+namespace
+{
+/// Reads a plan file's nodes, failing with the file and the key path.
+struct Reader
+{
+  std::string file;
+  [[noreturn]] void fail(const std::string& path, const std::string& why) const
+  {
+    throw std::runtime_error(file + ": " + path + ": " + why);
+  }
+  YAML::Node need(const YAML::Node& n, const std::string& key, const std::string& path) const
+  {
+    if (!n.IsMap() || !n[key])
+      fail(path.empty() ? key : path + "." + key, "missing");
+    return n[key];
+  }
+  double number(const YAML::Node& n, const std::string& path) const
+  {
+    try
+    {
+      const double v = n.as<double>();
+      if (std::isfinite(v))
+        return v;
+    }
+    catch (const YAML::Exception&)
+    {
+    }
+    fail(path, "expected a finite number");
+  }
+  std::vector<double> numbers(const YAML::Node& n, const std::string& path, std::size_t size = 0) const
+  {
+    if (!n.IsSequence() || (size && n.size() != size))
+      fail(path, size == 1 ? "expected 1 number"
+                 : size     ? "expected " + std::to_string(size) + " numbers"
+                            : "expected a list of numbers");
+    std::vector<double> v;
+    for (std::size_t i = 0; i < n.size(); ++i)
+      v.push_back(number(n[i], path + "[" + std::to_string(i) + "]"));
+    return v;
+  }
+  std::string text(const YAML::Node& n, const std::string& path) const
+  {
+    if (!n.IsScalar())
+      fail(path, "expected a string");
+    return n.as<std::string>();
+  }
+  Eigen::Isometry3d pose(const YAML::Node& n, const std::string& path) const
+  {
+    const auto xyz = numbers(need(n, "xyz", path), path + ".xyz", 3);
+    const auto rpy = numbers(need(n, "rpy", path), path + ".rpy", 3);
+    return poseFromXyzRpy({xyz[0], xyz[1], xyz[2]}, {rpy[0], rpy[1], rpy[2]});
+  }
+};
+}  // namespace
+
+std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& file)
+{
+  const Reader r{file};
+  YAML::Node root;
+  try
+  {
+    root = YAML::LoadFile(file);
+  }
+  catch (const YAML::Exception& e)
+  {
+    throw std::runtime_error(file + ": cannot read it: " + e.what());
+  }
+  const YAML::Node tasks = r.need(root, "tasks", "");
+  if (!tasks.IsSequence())
+    r.fail("tasks", "expected a list");
+  auto armIndex = [&](const std::string& id, const std::string& path) {
+    for (std::size_t a = 0; a < world.arms().size(); ++a)
+      if (world.arms()[a].id == id)
+        return static_cast<int>(a);
+    r.fail(path, "no arm '" + id + "' in the scene");
+  };
+  std::vector<PlanFileTask> out;
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+  {
+    const std::string p = "tasks[" + std::to_string(i) + "]";
+    const YAML::Node t = tasks[i];
+    PlanFileTask ft;
+    TaskPlan& tp = ft.plan;
+    tp.task = t["name"] ? r.text(t["name"], p + ".name") : std::to_string(i);
+    tp.object = r.text(r.need(t, "object", p), p + ".object");
+    if (!world.scene().object(tp.object))
+      r.fail(p + ".object", "no object '" + tp.object + "' in the scene");
+    ft.goal = r.pose(r.need(t, "goal", p), p + ".goal");
+    const std::string result = r.text(r.need(t, "result", p), p + ".result");
+    bool known = false;
+    for (int c = 0; c <= static_cast<int>(TaskCode::CANCELED) && !known; ++c)
+      if (result == taskCodeName(static_cast<TaskCode>(c)))
+      {
+        tp.code = static_cast<TaskCode>(c);
+        known = true;
+      }
+    if (!known)
+      r.fail(p + ".result", "not a result code: '" + result + "'");
+    if (t["arm_sequence"])
+    {
+      const YAML::Node s = t["arm_sequence"];
+      if (!s.IsSequence())
+        r.fail(p + ".arm_sequence", "expected a list of arm names");
+      for (std::size_t k = 0; k < s.size(); ++k)
+      {
+        const std::string q = p + ".arm_sequence[" + std::to_string(k) + "]";
+        tp.sequence.push_back(armIndex(r.text(s[k], q), q));
+      }
+    }
+    const YAML::Node mps = t["meet_points"] ? t["meet_points"] : YAML::Node(YAML::NodeType::Sequence);
+    if (!mps.IsSequence())
+      r.fail(p + ".meet_points", "expected a list of points");
+    for (std::size_t k = 0; k < mps.size(); ++k)
+    {
+      const auto v = r.numbers(mps[k], p + ".meet_points[" + std::to_string(k) + "]", 3);
+      tp.meet_points.emplace_back(v[0], v[1], v[2]);
+    }
+    const YAML::Node legs = r.need(t, "legs", p);
+    if (!legs.IsSequence())
+      r.fail(p + ".legs", "expected a list");
+    for (std::size_t k = 0; k < legs.size(); ++k)
+    {
+      const std::string q = p + ".legs[" + std::to_string(k) + "]";
+      const YAML::Node l = legs[k];
+      Leg leg;
+      leg.arm = armIndex(r.text(r.need(l, "arm", q), q + ".arm"), q + ".arm");
+      const std::string kind = r.text(r.need(l, "kind", q), q + ".kind");
+      if (kind != "transit" && kind != "transfer")
+        r.fail(q + ".kind", "expected transit or transfer, not '" + kind + "'");
+      leg.kind = kind == "transit" ? Leg::TRANSIT : Leg::TRANSFER;
+      leg.purpose = l["purpose"] ? r.text(l["purpose"], q + ".purpose") : "";
+      if (leg.kind == Leg::TRANSFER)
+        leg.grasp = r.pose(r.need(l, "grasp", q), q + ".grasp");
+      const auto& names = world.arms()[static_cast<std::size_t>(leg.arm)].chain->jointNames();
+      // Where each of the arm's joints is among the points' values.
+      std::vector<std::size_t> slot(names.size());
+      std::iota(slot.begin(), slot.end(), 0);
+      if (l["joint_names"])
+      {
+        const YAML::Node jn = l["joint_names"];
+        if (!jn.IsSequence() || jn.size() != names.size())
+          r.fail(q + ".joint_names", "expected the arm's " + std::to_string(names.size()) + " joint names");
+        for (std::size_t j = 0; j < names.size(); ++j)
+        {
+          std::size_t at = jn.size();
+          for (std::size_t m = 0; m < jn.size(); ++m)
+            if (r.text(jn[m], q + ".joint_names[" + std::to_string(m) + "]") == names[j])
+              at = m;
+          if (at == jn.size())
+            r.fail(q + ".joint_names", "joint '" + names[j] + "' of the arm is missing");
+          slot[j] = at;
+        }
+      }
+      const YAML::Node points = r.need(l, "points", q);
+      if (!points.IsSequence() || points.size() == 0)
+        r.fail(q + ".points", "expected a list of points");
+      leg.trajectory.joint_names = names;
+      for (std::size_t m = 0; m < points.size(); ++m)
+      {
+        const std::string pp = q + ".points[" + std::to_string(m) + "]";
+        const double time = r.number(r.need(points[m], "t", pp), pp + ".t");
+        const auto values = r.numbers(r.need(points[m], "q", pp), pp + ".q", names.size());
+        if (m == 0)
+          leg.start_time = time;
+        leg.trajectory.t.push_back(time - leg.start_time);
+        std::vector<double> v(names.size());
+        for (std::size_t j = 0; j < names.size(); ++j)
+          v[j] = values[slot[j]];
+        leg.trajectory.q.push_back(std::move(v));
+      }
+      tp.legs.push_back(std::move(leg));
+    }
+    tp.events = eventsFromLegs(tp);
+    out.push_back(std::move(ft));
+  }
+  return out;
+}
+}  // namespace ssg
