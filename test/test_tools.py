@@ -121,3 +121,24 @@ def test_check_plan_passes_a_plan_and_names_what_is_wrong_with_a_broken_one(tmp_
     broken.write_text(json.dumps(doc))
     r = run(DEVEL / "ssg_check_plan", "--scene", scene, "--plan", broken)
     assert r.returncode == 1 and f"{broken}: tasks[0].legs[1].kind: missing" in r.stderr, r.stderr
+
+
+def test_check_plan_checks_arm_motions_alone(tmp_path):
+    # A task without an object: its legs are one arm's motions, as a PlanArmMotion answer.
+    scene = TOP / "config" / "scenes" / "planar_6arm.yaml"
+
+    def check(points, names=("r1/joint_1",)):
+        f = tmp_path / "motion.json"
+        leg = {"arm": "r1/arm", "kind": "transit", "joint_names": list(names),
+               "points": [{"t": t, "q": [q]} for t, q in points]}
+        f.write_text(json.dumps({"tasks": [{"name": "m", "object": "", "result": "SUCCESS", "legs": [leg]}]}))
+        return run(DEVEL / "ssg_check_plan", "--scene", scene, "--plan", f)
+
+    r = check([(0.0, 0.0), (0.5, 0.4), (1.0, 0.8)], names=("joint_1",))
+    assert r.returncode == 0 and "task m (): sound (1 legs, 3 points)" in r.stdout, r.stdout + r.stderr
+    r = check([(0.0, 0.3), (1.0, 0.8)])
+    assert r.returncode == 3 and "leg 0 (r1/arm ): starts 0.300000 rad from where its arm is" in r.stdout, r.stdout
+    r = check([(0.0, 0.0), (0.1, 0.8)])
+    assert r.returncode == 3 and "a joint is faster than its velocity limit before point 1" in r.stdout, r.stdout
+    r = check([(0.0, 0.0), (1.0, 0.5)], names=("r2/joint_1",))
+    assert r.returncode == 1 and "tasks[0].legs[0].joint_names: joint 'joint_1' of the arm is missing" in r.stderr

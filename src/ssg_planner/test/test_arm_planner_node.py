@@ -10,6 +10,7 @@ import rostest
 from sensor_msgs.msg import JointState
 from ssg_msgs.msg import ResultCode
 from ssg_msgs.srv import PlanArmMotion, PlanArmMotionRequest
+from transfer_goals import check_motion
 
 
 def request(goal, start=None, others=None, planner=""):
@@ -41,13 +42,18 @@ class TestArmPlannerNode(unittest.TestCase):
         self.assertEqual(times, sorted(times))
         # 1 rad at no more than the URDF's 1 rad/s.
         self.assertGreaterEqual(times[-1], 1.0 - 1e-6)
+        scene = rospy.get_param("/r1/arm/arm_planner/scene")
+        check_motion(self, "r1/arm", res.trajectory, scene)
         res = self.r6(request([0.5], start=[0.0]))
         self.assertEqual(res.result.val, ResultCode.SUCCESS, res.message)
         self.assertEqual(list(res.trajectory.joint_names), ["r6/joint_1"])
+        check_motion(self, "r6/arm", res.trajectory, scene)
 
     def test_other_arms_are_obstacles_where_the_request_puts_them(self):
         # r1 turns towards r2 (their shared region); with r2 at home that is free...
-        self.assertEqual(self.r1(request([-0.52], start=[0.0])).result.val, ResultCode.SUCCESS)
+        res = self.r1(request([-0.52], start=[0.0]))
+        self.assertEqual(res.result.val, ResultCode.SUCCESS, res.message)
+        check_motion(self, "r1/arm", res.trajectory, rospy.get_param("/r1/arm/arm_planner/scene"))
         # ... with r2 turned towards r1 the two links lie on one line and overlap.
         res = self.r1(request([-0.52], start=[0.0], others={"r2/joint_1": 2.618}))
         self.assertEqual(res.result.val, ResultCode.GOAL_IN_COLLISION, res.message)

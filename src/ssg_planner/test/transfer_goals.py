@@ -78,6 +78,26 @@ def plan_file(plan, goal):
                        "meet_points": [[p.x, p.y, p.z] for p in plan.meet_points], "legs": legs}]}
 
 
+def check_file(test, doc, scene):
+    """Runs ssg_check_plan on the plan file `doc` (a dict) against `scene`; every task sound."""
+    with tempfile.NamedTemporaryFile("w", suffix=".json", prefix="received_plan_") as f:
+        json.dump(doc, f)
+        f.flush()
+        r = subprocess.run(["rosrun", "ssg_planner", "ssg_check_plan", "--scene", scene, "--plan", f.name],
+                           capture_output=True, text=True, timeout=120)
+    test.assertEqual(r.returncode, 0, "ssg_check_plan: " + r.stdout + r.stderr)
+    test.assertIn("sound", r.stdout)
+
+
+def check_motion(test, arm, trajectory, scene):
+    """Re-checks one arm's motion as received (a trajectory_msgs/JointTrajectory from its
+    start, the other arms at home) with ssg_check_plan: within the limits, free of
+    contact at fine interpolation, starting where the arm is (home)."""
+    leg = {"arm": arm, "kind": "transit", "purpose": "motion", "joint_names": list(trajectory.joint_names),
+           "points": [{"t": p.time_from_start.to_sec(), "q": list(p.positions)} for p in trajectory.points]}
+    check_file(test, {"tasks": [{"name": arm, "object": "", "result": "SUCCESS", "legs": [leg]}]}, scene)
+
+
 def check_plan(test, plan, goal, scene=None):
     """Re-checks a plan as received: each leg's times rise from 0 and its values are
     finite, legs follow each other without overlap, and each arm starts each leg where its
@@ -103,11 +123,4 @@ def check_plan(test, plan, goal, scene=None):
             for x, y in zip(points[0].positions, last[leg.arm]):
                 test.assertAlmostEqual(x, y, places=6, msg=what + " starts where its arm is not")
         last[leg.arm] = points[-1].positions
-    scene = scene or rospy.get_param("/transfer_planner/scene")
-    with tempfile.NamedTemporaryFile("w", suffix=".json", prefix="received_plan_") as f:
-        json.dump(plan_file(plan, goal), f)
-        f.flush()
-        r = subprocess.run(["rosrun", "ssg_planner", "ssg_check_plan", "--scene", scene, "--plan", f.name],
-                           capture_output=True, text=True, timeout=120)
-    test.assertEqual(r.returncode, 0, "ssg_check_plan: " + r.stdout + r.stderr)
-    test.assertIn("sound", r.stdout)
+    check_file(test, plan_file(plan, goal), scene or rospy.get_param("/transfer_planner/scene"))

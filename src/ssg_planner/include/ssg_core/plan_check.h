@@ -31,6 +31,7 @@ struct PlanCheckOptions
 
 /// What is wrong with @p plan (a successful plan of @p world's scene carrying its object
 /// to @p goal), one readable line each, naming the leg and the time; empty when sound.
+/// A plan whose object is "" has only arm motions (transit legs) to check.
 std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, const Eigen::Isometry3d& goal,
                                    const PlanCheckOptions& options = PlanCheckOptions());
 
@@ -49,8 +50,10 @@ struct PlanFileTask
 };
 
 /// The tasks of a plan file in the JSON of `ssg_plan --json` (the README gives its
-/// fields; a leg may name its "joint_names", in any order), as plans of @p world's arms
-/// with the events of eventsFromLegs(). Only the fields a check needs are read.
+/// fields; a leg may name its "joint_names", in any order, as the URDF's or as
+/// "<robot>/<joint>"), as plans of @p world's arms
+/// with the events of eventsFromLegs(). Only the fields a check needs are read; a task
+/// whose "object" is "" (arm motions only) needs no "goal".
 /// @throws std::runtime_error naming the file and the key that is missing or wrong.
 std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& file);
 }  // namespace ssg

@@ -92,7 +92,7 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
 {
   std::vector<std::string> problems;
   const BodySpec* body = world.scene().object(plan.object);
-  if (!body)
+  if (!body && !plan.object.empty())
     return {"the scene has no object '" + plan.object + "'"};
   ManipulationPlanner replay(world, 0.0);  // freshly built: arms home, true shapes
   CollisionWorld& cw = replay.collisionWorld();
@@ -170,6 +170,12 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
       }
     }
   }
+  for (std::size_t k = 0; k < plan.legs.size() && !body; ++k)
+    if (plan.legs[k].kind == Leg::TRANSFER)
+    {
+      problems.push_back(name(k) + ": a transfer leg in a plan without an object");
+      whole = false;
+    }
   if (!whole)
     return problems;
 
@@ -455,9 +461,10 @@ std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& fi
     TaskPlan& tp = ft.plan;
     tp.task = t["name"] ? r.text(t["name"], p + ".name") : std::to_string(i);
     tp.object = r.text(r.need(t, "object", p), p + ".object");
-    if (!world.scene().object(tp.object))
+    if (!tp.object.empty() && !world.scene().object(tp.object))
       r.fail(p + ".object", "no object '" + tp.object + "' in the scene");
-    ft.goal = r.pose(r.need(t, "goal", p), p + ".goal");
+    if (!tp.object.empty() || t["goal"])
+      ft.goal = r.pose(r.need(t, "goal", p), p + ".goal");
     const std::string result = r.text(r.need(t, "result", p), p + ".result");
     bool known = false;
     for (int c = 0; c <= static_cast<int>(TaskCode::CANCELED) && !known; ++c)
@@ -503,7 +510,9 @@ std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& fi
       leg.purpose = l["purpose"] ? r.text(l["purpose"], q + ".purpose") : "";
       if (leg.kind == Leg::TRANSFER)
         leg.grasp = r.pose(r.need(l, "grasp", q), q + ".grasp");
-      const auto& names = world.arms()[static_cast<std::size_t>(leg.arm)].chain->jointNames();
+      const WorldArm& wa = world.arms()[static_cast<std::size_t>(leg.arm)];
+      const auto& names = wa.chain->jointNames();
+      const std::string robot = world.scene().robots[wa.robot].name + "/";
       // Where each of the arm's joints is among the points' values.
       std::vector<std::size_t> slot(names.size());
       std::iota(slot.begin(), slot.end(), 0);
@@ -516,8 +525,11 @@ std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& fi
         {
           std::size_t at = jn.size();
           for (std::size_t m = 0; m < jn.size(); ++m)
-            if (r.text(jn[m], q + ".joint_names[" + std::to_string(m) + "]") == names[j])
+          {
+            const std::string n = r.text(jn[m], q + ".joint_names[" + std::to_string(m) + "]");
+            if (n == names[j] || n == robot + names[j])
               at = m;
+          }
           if (at == jn.size())
             r.fail(q + ".joint_names", "joint '" + names[j] + "' of the arm is missing");
           slot[j] = at;
