@@ -240,6 +240,11 @@ TaskPlan ManipulationPlanner::plan(const std::string& object, const Eigen::Isome
   }
 }
 
+namespace
+{
+const char* const kNoPlace = "no collision-free configuration within its limits holds it there with its grasp";
+}  // namespace
+
 TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::Isometry3d& goal,
                                         const ManipulationOptions& opt, const SequenceExclusions& without,
                                         SequenceExclusions& blocked)
@@ -957,7 +962,7 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     {
       blocked.goal.push_back(static_cast<int>(last));
       return finish(TaskCode::NO_IK_SOLUTION, "arm " + world_.arms()[last].id + " cannot place " + object +
-                                                  " at the goal");
+                                                  " at the goal: " + kNoPlace);
     }
     if (!move(last, q, r))
     {
@@ -1001,7 +1006,7 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     {
       blocked.goal.push_back(static_cast<int>(last));
       const std::string why =
-          holds == 0   ? "no collision-free configuration within its limits holds it there with its grasp"
+          holds == 0   ? kNoPlace
           : holds == 1 ? "the one configuration that holds it there cannot lower it straight onto the goal"
                        : "of the " + std::to_string(holds) +
                              " configurations that hold it there, none can lower it straight onto the goal";
