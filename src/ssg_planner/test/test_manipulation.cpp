@@ -298,6 +298,37 @@ TEST(Manipulation, CentralizedBaselineMovesGiverAndReceiverTogether)
     const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
     ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
     expectCompositeHandoff(world, tp);
+    for (const auto& problem : ssg::checkPlan(world, tp, task.goal))
+      ADD_FAILURE() << problem;
+  }
+}
+
+TEST(Manipulation, CentralizedPlansRunAsPlanned)
+{
+  // A composite motion may move an arm without a goal out of the way and back: that arm
+  // has a "make way" leg at the same time (before, its motion was left out, and the
+  // plan run as written had the cereal's picking arm hit the other forearm, and fanuc_a
+  // retreat through the soup can that fanuc_b holds).
+  struct Case
+  {
+    std::string scene;
+    std::size_t task;
+    std::uint64_t seed;
+  };
+  for (const Case& c : {Case{"movo_three_tables", 1, 2}, Case{"grocery_four_arms", 0, 3}})
+  {
+    SCOPED_TRACE(c.scene);
+    const ssg::World world = load(c.scene);
+    ssg::ManipulationPlanner planner(world);
+    const auto& task = world.scene().tasks.at(c.task);
+    ssg::ManipulationOptions o;
+    o.motion.seed = c.seed;
+    o.centralized = true;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
+    EXPECT_TRUE(std::any_of(tp.legs.begin(), tp.legs.end(), [](const ssg::Leg& l) { return l.purpose == "make way"; }));
+    for (const auto& problem : ssg::checkPlan(world, tp, task.goal))
+      ADD_FAILURE() << problem;
   }
 }
 
@@ -323,6 +354,8 @@ TEST(Manipulation, SampledBaselineFindsItsOwnHandoff)
     const ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
     ASSERT_TRUE(tp.ok()) << ssg::taskCodeName(tp.code) << ": " << tp.message;
     expectCompositeHandoff(world, tp);
+    for (const auto& problem : ssg::checkPlan(world, tp, task.goal))
+      ADD_FAILURE() << problem;
     ASSERT_EQ(tp.meet_points.size(), 1u);
     elsewhere += (tp.meet_points[0] - ssg_plan.meet_points.at(0)).norm() > 0.05;
     EXPECT_GT(tp.t_meet_points, 0.0);

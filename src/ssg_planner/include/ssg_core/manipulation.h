@@ -48,7 +48,10 @@ struct Leg
   };
   int arm = -1;          ///< index into World::arms()
   Kind kind = TRANSIT;
-  std::string purpose;   ///< "pick", "to meet point", "receive", "retreat", "place"
+  /// "pick", "approach", "lift", "to meet point", "receive", "back off", "retreat",
+  /// "to goal", "place"; the centralised baseline's "make way" (an arm without a goal
+  /// moved by a composite motion, at the same time as the leg it shares it with)
+  std::string purpose;
   Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();  ///< object in the tool frame (TRANSFER)
   double start_time = 0.0;   ///< from the start of the plan [s]
   Trajectory trajectory;     ///< times from the start of the leg

@@ -1,5 +1,6 @@
 #include "ssg_core/manipulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -406,7 +407,11 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     }
     const auto tm = Clock::now();
     PlanOptions o = opt.motion;
-    o.seed = opt.motion.seed * 31 + tp.legs.size();
+    // (A seed per leg; the baseline's "make way" legs do not count, so that its plans
+    // are the ones it planned before it recorded them.)
+    const auto planned = std::count_if(tp.legs.begin(), tp.legs.end(),
+                                       [](const Leg& l) { return l.purpose != "make way"; });
+    o.seed = opt.motion.seed * 31 + static_cast<std::uint64_t>(planned);
     if (!opt.centralized || tp.sequence.size() < 2)
     {
       const std::size_t a = motions.at(0).arm;
@@ -447,16 +452,42 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
         offset += q_now.size();
       }
       r = CompositePlanner(cw, arms).plan(start, goal, o);
-      for (std::size_t k = 0; k < motions.size() && r.ok(); ++k)
-      {
-        const auto from = static_cast<long>(offsets[k]), to = static_cast<long>(offsets[k] + motions[k].goal.size());
-        PlanResult& part = motions[k].result;
-        part = r;
-        part.trajectory.joint_names = world_.arms()[motions[k].arm].chain->jointNames();
+      // Arm n's part of the composite path and trajectory (its values from `from` on).
+      const auto partOf = [&](std::size_t n, std::size_t from) {
+        PlanResult part = r;
+        part.trajectory.joint_names = world_.arms()[n].chain->jointNames();
+        const auto b = static_cast<long>(from), e = static_cast<long>(from + part.trajectory.joint_names.size());
         for (auto& x : part.path)
-          x = std::vector<double>(x.begin() + from, x.begin() + to);
+          x = std::vector<double>(x.begin() + b, x.begin() + e);
         for (auto& x : part.trajectory.q)
-          x = std::vector<double>(x.begin() + from, x.begin() + to);
+          x = std::vector<double>(x.begin() + b, x.begin() + e);
+        return part;
+      };
+      for (std::size_t k = 0; k < motions.size() && r.ok(); ++k)
+        motions[k].result = partOf(motions[k].arm, offsets[k]);
+      // An arm without a goal may still move on the way (out of another's way, and back):
+      // its part is a leg too ("make way", holding the object if it does), at the same
+      // time, so that the plan runs as it was planned.
+      offset = 0;
+      for (std::size_t i = 0; i < tp.sequence.size() && r.ok(); ++i)
+      {
+        const auto n = static_cast<std::size_t>(tp.sequence[i]);
+        const std::size_t from = offset;
+        offset += cw.configuration(arms[i]).size();
+        if (std::any_of(motions.begin(), motions.end(), [&](const Motion& m) { return m.arm == n; }))
+          continue;
+        PlanResult part = partOf(n, from);
+        part.planning_time = 0.0;  // (counted with the leg whose motion it shares)
+        bool moves = false;
+        for (const auto& x : part.trajectory.q)
+          for (std::size_t j = 0; j < x.size() && !moves; ++j)
+            moves = std::abs(x[j] - part.trajectory.q.front()[j]) > 1e-12;
+        if (!moves)
+          continue;
+        Obstacle held;
+        const bool holds = cw.heldObject(arms[i], held);
+        addLeg(n, holds ? Leg::TRANSFER : Leg::TRANSIT, "make way", part,
+               holds ? held.pose : Eigen::Isometry3d::Identity(), false);
       }
     }
     t_motion += ms(tm, Clock::now());
