@@ -719,6 +719,11 @@ TEST(PlanCheck, FindsWhatIsWrongWithAPlan)
     check(tp, "the object is never put down", task.goal);
   }
   {
+    ssg::TaskPlan tp = sound;  // the grasp at the start, the gripper still at home
+    tp.events.front().time = 0.0;
+    check(tp, "movo/left takes the object at t 0.000 s with its tool point ", task.goal);
+  }
+  {
     // A box where the giver hands over: its way there and the receiver's touch it.
     ssg::PlanCheckOptions o;
     o.prepare = [&](ssg::CollisionWorld& cw) {

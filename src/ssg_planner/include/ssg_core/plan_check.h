@@ -7,7 +7,8 @@
 /// configuration within the limits, each step within the velocity limits, each arm
 /// starting each leg where it is, and the configurations in between checked for contact
 /// every `resolution` rad; the held object moves with the gripper that holds it, is at
-/// each meet point when it changes hands and at the goal when it is put down.
+/// each meet point when it changes hands and at the goal when it is put down, and the
+/// gripper that takes it is at it.
 
 #include <Eigen/Geometry>
 #include <functional>
@@ -24,6 +25,7 @@ struct PlanCheckOptions
   double limit_tolerance = 1e-9;     ///< joint limits, and where a leg starts [rad]
   double velocity_tolerance = 1e-6;  ///< above the velocity limits, relative
   double object_tolerance = 0.01;    ///< the object to each meet point and to the goal [m]
+  double grasp_reach = 0.05;         ///< the tool point to the object it takes, at most [m]
   /// Called with the replay's collision world before the replay (the obstacles as
   /// voxels, say), or empty.
   std::function<void(CollisionWorld&)> prepare;

@@ -136,7 +136,7 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
     for (std::size_t p = 0; p < tr.q.size(); ++p)
     {
       const double t = leg.start_time + tr.t[p];
-      bool finite = std::isfinite(tr.t[p]);
+      bool finite = std::isfinite(tr.t[p]) && std::isfinite(leg.start_time);
       for (double v : tr.q[p])
         finite = finite && std::isfinite(v);
       if (!finite)
@@ -267,7 +267,12 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
         ++meet;
         cw.detach(replay.collisionArm(static_cast<std::size_t>(holder)), false);
       }
-      held_in_tool = cw.toolPose(ca, cw.configuration(ca)).inverse() * object_pose;
+      const Eigen::Isometry3d tool = cw.toolPose(ca, cw.configuration(ca));
+      const double off = Obstacle{plan.object, body->shape, object_pose}.distance(tool.translation());
+      if (off > o.grasp_reach)
+        problems.push_back(world.arms()[static_cast<std::size_t>(ev.arm)].id + " takes the object at t " +
+                           fixed(ev.time) + " s with its tool point " + fixed(off) + " m from it");
+      held_in_tool = tool.inverse() * object_pose;
       cw.removeObject(plan.object);
       cw.attach(ca, plan.object, body->shape, held_in_tool);
       holder = ev.arm;
