@@ -810,7 +810,8 @@ TEST(PlanCheck, ABadPlanFileNamesTheKey)
   EXPECT_NE(error("r1/arm", "r9/arm").find("bad_plan.json: tasks[0].legs[0].arm: no arm 'r9/arm' in the scene"),
             std::string::npos);
   EXPECT_EQ(error("r1/arm", "r1/arm"), "no error");
-  EXPECT_NE(error("[0.1]", "[0.1, 0.2]").find("tasks[0].legs[0].points[0].q: expected 1 number"), std::string::npos)
+  EXPECT_NE(error("[0.1]", "[0.1, 0.2]").find("tasks[0].legs[0].points[0].q: expected a list of 1 numbers, got 2"),
+            std::string::npos)
       << error("[0.1]", "[0.1, 0.2]");
   EXPECT_NE(error("\"transit\"", "\"fly\"").find("tasks[0].legs[0].kind: expected transit or transfer"),
             std::string::npos);

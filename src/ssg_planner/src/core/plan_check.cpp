@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "ssg_core/geometry.h"
+#include "yaml_reader.h"
 
 namespace ssg
 {
@@ -383,62 +384,39 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
 
 namespace
 {
-/// Reads a plan file's nodes, failing with the file and the key path.
-struct Reader
+/// A plan file's reader: YamlReader's values, keys that must be there (the plan file
+/// holds more than a check reads), and strings that may be empty.
+class PlanReader : public YamlReader<std::runtime_error>
 {
-  std::string file;
-  [[noreturn]] void fail(const std::string& path, const std::string& why) const
-  {
-    throw std::runtime_error(file + ": " + path + ": " + why);
-  }
+public:
+  using YamlReader::YamlReader;
+
   YAML::Node need(const YAML::Node& n, const std::string& key, const std::string& path) const
   {
-    if (!n.IsMap() || !n[key])
-      fail(path.empty() ? key : path + "." + key, "missing");
+    if (!n.IsMap())
+      fail(path, "expected a mapping, got " + kindOf(n));
+    if (!n[key])
+      fail(join(path, key), "missing required key");
     return n[key];
-  }
-  double number(const YAML::Node& n, const std::string& path) const
-  {
-    try
-    {
-      const double v = n.as<double>();
-      if (std::isfinite(v))
-        return v;
-    }
-    catch (const YAML::Exception&)
-    {
-    }
-    fail(path, "expected a finite number");
-  }
-  std::vector<double> numbers(const YAML::Node& n, const std::string& path, std::size_t size = 0) const
-  {
-    if (!n.IsSequence() || (size && n.size() != size))
-      fail(path, size == 1 ? "expected 1 number"
-                 : size     ? "expected " + std::to_string(size) + " numbers"
-                            : "expected a list of numbers");
-    std::vector<double> v;
-    for (std::size_t i = 0; i < n.size(); ++i)
-      v.push_back(number(n[i], path + "[" + std::to_string(i) + "]"));
-    return v;
   }
   std::string text(const YAML::Node& n, const std::string& path) const
   {
     if (!n.IsScalar())
-      fail(path, "expected a string");
-    return n.as<std::string>();
+      fail(path, "expected a string, got " + kindOf(n));
+    return n.Scalar();
   }
-  Eigen::Isometry3d pose(const YAML::Node& n, const std::string& path) const
+  /// {"xyz", "rpy"}, both given.
+  Eigen::Isometry3d fullPose(const YAML::Node& n, const std::string& path) const
   {
-    const auto xyz = numbers(need(n, "xyz", path), path + ".xyz", 3);
-    const auto rpy = numbers(need(n, "rpy", path), path + ".rpy", 3);
-    return poseFromXyzRpy({xyz[0], xyz[1], xyz[2]}, {rpy[0], rpy[1], rpy[2]});
+    need(n, "rpy", path);
+    return pose(n, path);
   }
 };
 }  // namespace
 
 std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& file)
 {
-  const Reader r{file};
+  const PlanReader r(file);
   YAML::Node root;
   try
   {
@@ -469,7 +447,7 @@ std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& fi
     if (!tp.object.empty() && !world.scene().object(tp.object))
       r.fail(p + ".object", "no object '" + tp.object + "' in the scene");
     if (!tp.object.empty() || t["goal"])
-      ft.goal = r.pose(r.need(t, "goal", p), p + ".goal");
+      ft.goal = r.fullPose(r.need(t, "goal", p), p + ".goal");
     const std::string result = r.text(r.need(t, "result", p), p + ".result");
     bool known = false;
     for (int c = 0; c <= static_cast<int>(TaskCode::CANCELED) && !known; ++c)
@@ -514,7 +492,7 @@ std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& fi
       leg.kind = kind == "transit" ? Leg::TRANSIT : Leg::TRANSFER;
       leg.purpose = l["purpose"] ? r.text(l["purpose"], q + ".purpose") : "";
       if (leg.kind == Leg::TRANSFER)
-        leg.grasp = r.pose(r.need(l, "grasp", q), q + ".grasp");
+        leg.grasp = r.fullPose(r.need(l, "grasp", q), q + ".grasp");
       const WorldArm& wa = world.arms()[static_cast<std::size_t>(leg.arm)];
       const auto& names = wa.chain->jointNames();
       const std::string robot = world.scene().robots[wa.robot].name + "/";
@@ -547,7 +525,7 @@ std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& fi
       for (std::size_t m = 0; m < points.size(); ++m)
       {
         const std::string pp = q + ".points[" + std::to_string(m) + "]";
-        const double time = r.number(r.need(points[m], "t", pp), pp + ".t");
+        const double time = r.num(r.need(points[m], "t", pp), pp + ".t");
         const auto values = r.numbers(r.need(points[m], "q", pp), pp + ".q", names.size());
         if (m == 0)
           leg.start_time = time;
