@@ -24,6 +24,9 @@ struct Trajectory
   std::vector<double> t;                  ///< from the start of the trajectory [s]
   std::vector<std::vector<double>> q;     ///< one configuration per time [rad or m]
   double duration() const { return t.empty() ? 0.0 : t.back(); }
+  /// The configuration at time @p time from the start, linear between points; the first
+  /// before the start, the last after the end (empty when there are no points).
+  std::vector<double> at(double time) const;
 };
 
 struct PlanOptions

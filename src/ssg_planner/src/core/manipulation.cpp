@@ -1086,20 +1086,7 @@ bool configurationAt(const TaskPlan& tp, int arm, double t, std::vector<double>&
     if (leg.arm != arm || leg.start_time > t)
       continue;
     any = true;
-    const auto& tr = leg.trajectory;
-    const double local = t - leg.start_time;
-    if (local >= tr.duration())
-    {
-      q = tr.q.back();
-      continue;
-    }
-    std::size_t k = 1;
-    while (k < tr.t.size() && tr.t[k] < local)
-      ++k;
-    const double f = (local - tr.t[k - 1]) / std::max(1e-12, tr.t[k] - tr.t[k - 1]);
-    q.resize(tr.q[k].size());
-    for (std::size_t j = 0; j < q.size(); ++j)
-      q[j] = tr.q[k - 1][j] + f * (tr.q[k][j] - tr.q[k - 1][j]);
+    q = leg.trajectory.at(t - leg.start_time);
   }
   return any;
 }

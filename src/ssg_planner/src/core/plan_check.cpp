@@ -40,23 +40,6 @@ std::vector<std::size_t> byStart(const TaskPlan& plan)
                    [&](std::size_t a, std::size_t b) { return plan.legs[a].start_time < plan.legs[b].start_time; });
   return order;
 }
-
-/// Leg @p leg's configuration at plan time @p t (within the leg), linear between points.
-std::vector<double> along(const Leg& leg, double t)
-{
-  const Trajectory& tr = leg.trajectory;
-  const double local = t - leg.start_time;
-  std::size_t k = 1;
-  while (k < tr.t.size() && tr.t[k] < local)
-    ++k;
-  if (k >= tr.t.size())
-    return tr.q.back();
-  const double f = std::clamp((local - tr.t[k - 1]) / std::max(1e-12, tr.t[k] - tr.t[k - 1]), 0.0, 1.0);
-  std::vector<double> q(tr.q[k].size());
-  for (std::size_t j = 0; j < q.size(); ++j)
-    q[j] = tr.q[k - 1][j] + f * (tr.q[k][j] - tr.q[k - 1][j]);
-  return q;
-}
 }  // namespace
 
 std::vector<GraspEvent> eventsFromLegs(const TaskPlan& plan)
@@ -313,8 +296,8 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
           problems.push_back(name(k) + ": its grasp is not where the gripper took the object");
       }
       moving.push_back(k);
-      q0.push_back(along(leg, t0));
-      q1.push_back(along(leg, t1));
+      q0.push_back(leg.trajectory.at(t0 - leg.start_time));
+      q1.push_back(leg.trajectory.at(t1 - leg.start_time));
       for (std::size_t j = 0; j < q0.back().size(); ++j)
         step = std::max(step, std::abs(q1.back()[j] - q0.back()[j]));
     }

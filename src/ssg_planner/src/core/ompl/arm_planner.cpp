@@ -11,6 +11,7 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -472,6 +473,24 @@ bool ArmPlanner::straightFree(const std::vector<double>& start, const std::vecto
   std::vector<std::vector<double>> path;
   return solveJointSpace(model.limits(), [this](const std::vector<double>& q) { return !world_.inCollision(arm_, q); },
                          certificate(), start, goal, o, Clock::now(), path, true);
+}
+
+std::vector<double> Trajectory::at(double time) const
+{
+  if (q.empty())
+    return {};
+  if (time <= t.front())
+    return q.front();
+  if (time >= t.back())
+    return q.back();
+  std::size_t k = 1;
+  while (k < t.size() && t[k] < time)
+    ++k;
+  const double f = std::clamp((time - t[k - 1]) / std::max(1e-12, t[k] - t[k - 1]), 0.0, 1.0);
+  std::vector<double> out(q[k].size());
+  for (std::size_t j = 0; j < out.size(); ++j)
+    out[j] = q[k - 1][j] + f * (q[k][j] - q[k - 1][j]);
+  return out;
 }
 
 bool ArmPlanner::ik(const Eigen::Isometry3d& goal, const std::vector<double>& reference, const IkOptions& o,
