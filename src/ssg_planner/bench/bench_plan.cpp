@@ -14,10 +14,12 @@
 // (the discrete baseline is left out there: it takes minutes).
 // Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX] [--fenced-rows MAX]
 //                   [--chain-seeds N] [--robots-dir DIR] [--csv OUT.csv] [--legs] [--discrete]
-//                   [--voxels RES] [--fenced-time-limits T1,T2,...] [--sampled K]
+//                   [--voxels RES] [--fenced-time-limits T1,T2,...] [--sampled K] [--overlap]
 //                   SCENE.yaml...
 // --fenced-time-limits: the fenced rows again at each of these time limits per motion
 // (success when planning time is short, as for replanning), each in its own table.
+// --overlap: each scene task again with ManipulationOptions::overlap (ssg-overlap): legs at
+// the same time where the space-time check shows it safe.
 // --legs: after each scene task, where the SSG planner's time goes (IK, meet points, each
 // leg) and how long the plan takes to run.
 // --voxels RES: each scene with obstacles again with them as the voxels of an octree
@@ -71,7 +73,7 @@ struct Tuning
 
 /// With @p voxels > 0, the scene's obstacles as voxels of that size.
 Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool centralized,
-          bool discrete = false, double voxels = 0.0, int sampled = 0)
+          bool discrete = false, double voxels = 0.0, int sampled = 0, bool overlap = false)
 {
   ssg::ManipulationPlanner planner(world);
   if (voxels > 0.0)
@@ -85,6 +87,7 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
     o.motion.time_limit = time_limit;
     o.centralized = centralized;
     o.sampled_handoffs = sampled;
+    o.overlap = overlap;
     o.motion.swept_checks = !discrete;
     if (tuning.clearance_cap > 0.0)
       o.motion.clearance_cap = tuning.clearance_cap;
@@ -99,7 +102,12 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
     st.motion.push_back(tp.t_motion);
     st.ik.push_back(tp.t_ik);
     if (tp.ok() && !tp.legs.empty())
-      st.duration.push_back(tp.legs.back().start_time + tp.legs.back().trajectory.duration());
+    {
+      double end = 0.0;
+      for (const auto& leg : tp.legs)
+        end = std::max(end, leg.start_time + leg.trajectory.duration());
+      st.duration.push_back(end);
+    }
     if (tp.ok())
     {
       double rest = tp.t_total - tp.t_ik - tp.t_meet_points;
@@ -127,9 +135,9 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
 void row(const std::string& scene, const std::string& task, const char* planner, const Stats& st, std::FILE* csv,
          int arms, double time_limit)
 {
-  std::printf("| %s | %s | %s | %d | %.0f %% | %.2f | %.2f | %.2f | %.2f |\n", scene.c_str(), task.c_str(), planner,
-              st.runs, 100.0 * st.ok / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95),
-              percentile(st.mp, 0.5), percentile(st.motion, 0.5));
+  std::printf("| %s | %s | %s | %d | %.0f %% | %.2f | %.2f | %.2f | %.2f | %.1f |\n", scene.c_str(), task.c_str(),
+              planner, st.runs, 100.0 * st.ok / st.runs, percentile(st.total, 0.5), percentile(st.total, 0.95),
+              percentile(st.mp, 0.5), percentile(st.motion, 0.5), percentile(st.duration, 0.5));
   if (!st.first_failure.empty())
     std::fprintf(stderr, "%s %s %s: %d of %d failed, the first %s\n", scene.c_str(), task.c_str(), planner,
                  st.runs - st.ok, st.runs, st.first_failure.c_str());
@@ -145,8 +153,8 @@ void header(double time_limit)
   std::printf("Time limit %.1f s per motion%s; times are end to end per task (sequence, meet points, every leg).\n\n",
               time_limit, tuning.rrt_star ? ", every motion by RRT*" : "");
   std::printf("| scene | task | planner | seeds | success | median [ms] | p95 [ms] | meet points median [ms] | motion "
-              "median [ms] |\n");
-  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|\n");
+              "median [ms] | plan runs, median [s] |\n");
+  std::printf("|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
 }
 
 /// Microseconds per state check of the first arm of @p world at random configurations
@@ -293,7 +301,7 @@ int main(int argc, char** argv)
 int benchMain(int argc, char** argv)
 {
   int seeds = 50, chains = 0, fenced_rows = 0, chain_seeds = 10, sampled = 0;
-  bool legs = false, baseline = true, discrete = false;
+  bool legs = false, baseline = true, discrete = false, overlap = false;
   double time_limit = 5.0, voxels = 0.0;
   std::vector<double> fenced_time_limits;
   std::string robots_dir, csv_path;
@@ -315,6 +323,8 @@ int benchMain(int argc, char** argv)
       robots_dir = argv[++i];
     else if (a == "--legs")
       legs = true;
+    else if (a == "--overlap")
+      overlap = true;
     else if (a == "--no-baseline")
       baseline = false;
     else if (a == "--discrete")
@@ -357,6 +367,9 @@ int benchMain(int argc, char** argv)
       const int arms = static_cast<int>(world.arms().size());
       const Stats st = run(world, task, seeds, time_limit, false);
       row(world.scene().name, task.name, "ssg", st, csv, arms, time_limit);
+      if (overlap)
+        row(world.scene().name, task.name, "ssg-overlap",
+            run(world, task, seeds, time_limit, false, false, 0.0, 0, true), csv, arms, time_limit);
       if (baseline)
         baselineRows(world, task, seeds, time_limit, discrete, sampled, csv, arms);
       if (legs)

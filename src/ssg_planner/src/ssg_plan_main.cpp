@@ -12,7 +12,8 @@ namespace
 {
 const char* const kUsage =
     "usage: ssg_plan --scene FILE [--task N|NAME] [--planner rrtconnect|rrtstar] [--seed S]\n"
-    "                [--time-limit T] [--baseline centralized] [--json OUT.json] [--robots-dir DIR]\n";
+    "                [--time-limit T] [--baseline centralized] [--overlap] [--json OUT.json]\n"
+    "                [--robots-dir DIR]\n";
 
 /// Bad arguments: what is wrong, then the usage; exit code 2.
 int usage(const std::string& why)
@@ -34,6 +35,9 @@ int help()
                "  --time-limit T     seconds per motion (default 1)\n"
                "  --baseline centralized\n"
                "                     every motion in the composite joint space of the sequence's arms\n"
+               "  --overlap          legs at the same time where a space-time check shows it safe (the\n"
+               "                     receiver comes while the giver carries; the giver goes home while the\n"
+               "                     receiver carries on): shorter plans, longer planning\n"
                "  --json OUT.json    writes the plan (the README gives its fields)\n"
                "  --robots-dir DIR   the robot models (default: robots/ beside the scene's folder)\n"
                "Exit code: 0 every task planned, 3 one failed, 1 a bad scene or task, 2 bad arguments.\n";
@@ -52,6 +56,11 @@ int main(int argc, char** argv)
       return help();
     if (a.rfind("--", 0) != 0)
       return usage("unexpected argument '" + a + "'");
+    if (a == "--overlap")
+    {
+      opt.overlap = true;
+      continue;
+    }
     if (i + 1 >= argc)
       return usage(a + " needs a value");
     const std::string v = argv[++i];

@@ -59,20 +59,22 @@ ssg::World loadVariant(const std::string& scene, const std::string& name,
 }
 
 /// Replays @p tp in a fresh collision world of the scene (with @p voxels, those in place
-/// of its obstacles) and checks it (ssg::checkPlan); SSG's legs follow each other.
+/// of its obstacles) and checks it (ssg::checkPlan); SSG's legs follow each other (with
+/// @p overlapped, each arm's).
 void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eigen::Isometry3d& goal,
-                     std::shared_ptr<const octomap::OcTree> voxels = nullptr)
+                     std::shared_ptr<const octomap::OcTree> voxels = nullptr, bool overlapped = false)
 {
   ssg::PlanCheckOptions o;
   if (voxels)
     o.prepare = [&](ssg::CollisionWorld& cw) { ssg_bench::useVoxels(cw, world.graph().obstacles(), voxels); };
   for (const auto& problem : ssg::checkPlan(world, tp, goal, o))
     ADD_FAILURE() << problem;
-  double last_end = 0.0;
+  std::map<int, double> last_end;  // per arm, or all in -1
   for (const auto& leg : tp.legs)
   {
-    EXPECT_GE(leg.start_time, last_end - 1e-9) << "legs overlap in time: " << leg.purpose;
-    last_end = leg.start_time + leg.trajectory.duration();
+    double& end = last_end[overlapped ? leg.arm : -1];
+    EXPECT_GE(leg.start_time, end - 1e-9) << "legs overlap in time: " << leg.purpose;
+    end = leg.start_time + leg.trajectory.duration();
   }
 }
 
@@ -1082,6 +1084,111 @@ TEST(Manipulation, SpaceTimeCheckFindsArmsThatMeetOnlyWhenBothMove)
   EXPECT_FALSE(ssg::scheduleTasks(planner, {put, later(M_PI / 2, "puck2")}).concurrent[1]);
   EXPECT_TRUE(ssg::scheduleTasks(planner, {put, later(M_PI / 6, "puck2")}).concurrent[1]);
   EXPECT_FALSE(ssg::scheduleTasks(planner, {put, later(M_PI / 6, "puck")}).concurrent[1]);
+}
+
+namespace
+{
+double planEnd(const ssg::TaskPlan& tp)
+{
+  double end = 0.0;
+  for (const auto& leg : tp.legs)
+    end = std::max(end, leg.start_time + leg.trajectory.duration());
+  return end;
+}
+}  // namespace
+
+TEST(Manipulation, OverlappedLegsRunSoonerAndStaySound)
+{
+  // With overlap: the legs of the plan of one arm at a time (the same arms, purposes and
+  // trajectories), each starting no later, the events at the ends of the same legs; the
+  // plan sound when replayed; two arms moving at once, and the MOVO handoff 5 s sooner.
+  struct Case
+  {
+    const char* scene;
+    std::size_t task;
+    double sooner;  // [s], at least
+  };
+  for (const Case& c : {Case{"movo_two_tables", 0, 5.0}, Case{"movo_three_tables", 0, 5.0},
+                        Case{"movo_three_tables", 1, 0.0}, Case{"grocery_four_arms", 0, 5.0}})
+  {
+    const ssg::World world = load(c.scene);
+    ssg::ManipulationPlanner planner(world);
+    const auto& task = world.scene().tasks.at(c.task);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    {
+      SCOPED_TRACE(std::string(c.scene) + " " + task.name + " seed " + std::to_string(seed));
+      ssg::ManipulationOptions o;
+      o.motion.seed = seed;
+      const ssg::TaskPlan one = planner.plan(task.object, task.goal, o);
+      o.overlap = true;
+      const ssg::TaskPlan both = planner.plan(task.object, task.goal, o);
+      ASSERT_TRUE(one.ok()) << one.message;
+      ASSERT_TRUE(both.ok()) << both.message;
+      expectSoundPlan(world, both, task.goal, nullptr, true);
+      ASSERT_EQ(both.legs.size(), one.legs.size());
+      bool together = false;
+      for (std::size_t k = 0; k < one.legs.size(); ++k)
+      {
+        const ssg::Leg &a = one.legs[k], &b = both.legs[k];
+        EXPECT_EQ(b.arm, a.arm);
+        EXPECT_EQ(b.purpose, a.purpose);
+        EXPECT_EQ(b.trajectory.q, a.trajectory.q) << a.purpose;
+        EXPECT_EQ(b.trajectory.t, a.trajectory.t) << a.purpose;
+        EXPECT_LE(b.start_time, a.start_time + 1e-9) << a.purpose;
+        for (std::size_t j = 0; j < k; ++j)
+          together |= both.legs[j].arm != b.arm &&
+                      both.legs[j].start_time + both.legs[j].trajectory.duration() > b.start_time + 1e-6;
+      }
+      ASSERT_EQ(both.events.size(), one.events.size());
+      for (std::size_t e = 0; e < one.events.size(); ++e)
+      {
+        EXPECT_EQ(both.events[e].kind, one.events[e].kind);
+        EXPECT_EQ(both.events[e].arm, one.events[e].arm);
+        // (at the end of the same leg)
+        std::size_t at = one.legs.size();  // the last leg that ends then
+        for (std::size_t k = 0; k < one.legs.size(); ++k)
+          if (std::abs(one.legs[k].start_time + one.legs[k].trajectory.duration() - one.events[e].time) < 1e-9)
+            at = k;
+        ASSERT_LT(at, one.legs.size());
+        EXPECT_NEAR(both.events[e].time, both.legs[at].start_time + both.legs[at].trajectory.duration(), 1e-9);
+      }
+      EXPECT_TRUE(together || c.sooner == 0.0);
+      EXPECT_LE(planEnd(both), planEnd(one) - c.sooner);
+    }
+  }
+}
+
+TEST(Manipulation, OverlapWaitsWhereArmsWouldMeet)
+{
+  // The cereal of the three tables, seeds 2 and 3: the receiver would come to the
+  // handoff while the giver takes the cereal out of its clutter, but the space-time check
+  // has it wait until the legs before it end. Started when its arm is free, the plan
+  // replayed has the arms touch. (The check is conservative: on seed 4 it has the
+  // receiver wait too, where the replay finds no contact.)
+  const ssg::World world = load("movo_three_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(1);
+  for (std::uint64_t seed = 2; seed <= 3; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ssg::ManipulationOptions o;
+    o.motion.seed = seed;
+    o.overlap = true;
+    ssg::TaskPlan tp = planner.plan(task.object, task.goal, o);
+    ASSERT_TRUE(tp.ok()) << tp.message;
+    expectSoundPlan(world, tp, task.goal, nullptr, true);
+    const auto receive =
+        std::find_if(tp.legs.begin(), tp.legs.end(), [](const ssg::Leg& l) { return l.purpose == "receive"; });
+    ASSERT_NE(receive, tp.legs.end());
+    double before = 0.0;  // when the legs before it end
+    for (auto l = tp.legs.begin(); l != receive; ++l)
+      before = std::max(before, l->start_time + l->trajectory.duration());
+    EXPECT_NEAR(receive->start_time, before, 1e-9);
+    receive->start_time = 0.0;  // its arm's first leg: free from the start
+    const auto problems = ssg::checkPlan(world, tp, task.goal);
+    ASSERT_FALSE(problems.empty());
+    EXPECT_NE(problems[0].find("contact movo/left"), std::string::npos) << problems[0];
+  }
 }
 
 TEST(Manipulation, DisjointPairsRunConcurrentlySharedArmsWait)

@@ -53,6 +53,26 @@ class TestRemoteArmPlanners(unittest.TestCase):
                 t_l = l.trajectory.points[-1].time_from_start.to_sec()
                 self.assertAlmostEqual(t_r, t_l, delta=0.1 * t_l, msg=r.arm + " " + r.purpose)
 
+    def test_overlapped_legs_run_sooner(self):
+        # With overlap the receiver comes while the giver carries: the arms move at once,
+        # the plan (re-checked as received) ends sooner, the same legs in the same order.
+        def plan_end(plan):
+            return max(leg.start_time + leg.trajectory.points[-1].time_from_start.to_sec() for leg in plan.legs)
+
+        g = goal(1)
+        _, one_at_a_time = self.run_goal("plan_transfer", g)
+        g_overlap = transfer_goal("pringles", (0.4, -0.5, 0.90), seed=1, time_limit=5.0, overlap=True)
+        state, overlapped = self.run_goal("plan_transfer", g_overlap)
+        self.assertEqual(state, GoalStatus.SUCCEEDED, overlapped.message)
+        check_plan(self, overlapped.plan, g_overlap)
+        self.assertEqual([(leg.arm, leg.purpose) for leg in overlapped.plan.legs],
+                         [(leg.arm, leg.purpose) for leg in one_at_a_time.plan.legs])
+        spans = [(leg.arm, leg.start_time, leg.start_time + leg.trajectory.points[-1].time_from_start.to_sec())
+                 for leg in overlapped.plan.legs]
+        self.assertTrue(any(a != b and s0 < e1 - 1e-6 and s1 < e0 - 1e-6
+                            for a, s0, e0 in spans for b, s1, e1 in spans), "no two arms move at once")
+        self.assertLess(plan_end(overlapped.plan), plan_end(one_at_a_time.plan) - 1.0)
+
     def test_missing_arm_planners_end_the_goal_with_a_code(self):
         state, result = self.run_goal("broken/plan_transfer", goal(1))
         self.assertEqual(state, GoalStatus.ABORTED)

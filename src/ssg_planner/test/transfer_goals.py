@@ -15,7 +15,7 @@ TERMINAL = (GoalStatus.SUCCEEDED, GoalStatus.ABORTED, GoalStatus.PREEMPTED, Goal
             GoalStatus.REJECTED)
 
 
-def transfer_goal(obj, xyz, planner="", seed=0, time_limit=2.0):
+def transfer_goal(obj, xyz, planner="", seed=0, time_limit=2.0, overlap=False):
     """A goal carrying object `obj` to position `xyz` (graph frame, upright)."""
     g = PlanTransferGoal()
     g.object = obj
@@ -25,6 +25,7 @@ def transfer_goal(obj, xyz, planner="", seed=0, time_limit=2.0):
     g.planner = planner
     g.seed = seed
     g.time_limit = time_limit
+    g.overlap = overlap
     return g
 
 
@@ -100,13 +101,13 @@ def check_motion(test, arm, trajectory, scene):
 
 def check_plan(test, plan, goal, scene=None):
     """Re-checks a plan as received: each leg's times rise from 0 and its values are
-    finite, legs follow each other without overlap, and each arm starts each leg where its
-    previous leg ended; then ssg_check_plan replays it in the scene the transfer planner
+    finite, and each arm's legs follow each other without overlap, each starting where the
+    arm's previous leg ended; then ssg_check_plan replays it in the scene the transfer planner
     loaded (`scene`, else its parameter): within the joint and velocity limits, free of
     contact at fine interpolation, the object at each meet point and at the goal `goal`
     (the PlanTransfer goal sent)."""
     test.assertTrue(plan.legs, "a plan without legs")
-    end, last = 0.0, {}
+    end, last = {}, {}
     for k, leg in enumerate(plan.legs):
         what = f"leg {k} ({leg.arm} {leg.purpose})"
         points = leg.trajectory.points
@@ -117,8 +118,9 @@ def check_plan(test, plan, goal, scene=None):
         for p in points:
             test.assertEqual(len(p.positions), len(leg.trajectory.joint_names), what)
             test.assertTrue(all(math.isfinite(x) for x in p.positions), what)
-        test.assertGreaterEqual(leg.start_time, end - 1e-9, what + " starts before the leg before it ends")
-        end = leg.start_time + times[-1]
+        test.assertGreaterEqual(leg.start_time, end.get(leg.arm, 0.0) - 1e-9,
+                                what + " starts before its arm's leg before it ends")
+        end[leg.arm] = leg.start_time + times[-1]
         if leg.arm in last:
             for x, y in zip(points[0].positions, last[leg.arm]):
                 test.assertAlmostEqual(x, y, places=6, msg=what + " starts where its arm is not")

@@ -138,6 +138,26 @@ public:
   double armsDistance(int a, int b, double cap = std::numeric_limits<double>::infinity()) const;
   /// The same between arm @p a's parts and the free object @p id (@p cap when there is none).
   double objectDistance(int a, const std::string& id, double cap = std::numeric_limits<double>::infinity()) const;
+  /// For certified space-time checks of arms that move at once. An arm's parts are the
+  /// shapes of its links, in order, then its held object; each moves with one of its
+  /// sweepChannels(): the world channel of its link (or of the held object), the one that
+  /// bounds how far it moves.
+  struct PartGap
+  {
+    int part_a = -1, part_b = -1;        ///< the parts (-1: the free object)
+    int channel_a = -1, channel_b = -1;  ///< their channels (-1: the free object)
+    double distance = 0.0;               ///< [m], exact; 0 in contact
+  };
+  /// The pairs of parts of arms @p a and @p b at their configurations nearer than
+  /// reach_a[channel_a] + reach_b[channel_b] [m] (both indexed as sweepChannels()), with
+  /// their distance. Allowed pairs are left out.
+  std::vector<PartGap> nearParts(int a, int b, const std::vector<double>& reach_a,
+                                 const std::vector<double>& reach_b) const;
+  /// The same between arm @p a's parts and the free object @p id (none when there is none).
+  std::vector<PartGap> nearObject(int a, const std::string& id, const std::vector<double>& reach_a) const;
+  /// The distance of one such pair, as the arms are now, up to @p cap [m]: arm @p a's
+  /// part @p part_a and arm @p b's part @p part_b (@p b -1: the free object @p id).
+  double partDistance(int a, int part_a, int b, int part_b, const std::string& id, double cap) const;
   /// For certified motion checks: -1 when arm @p arm at @p q touches anything it may not,
   /// else a lower bound on its clearance() that is at most @p cap [m] (0 when it is free
   /// but too close to bound). Cheaper than clearance(); with @p cap 0, inCollision().

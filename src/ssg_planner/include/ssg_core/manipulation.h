@@ -95,6 +95,16 @@ struct ManipulationOptions
   /// many solutions, the least joint travel first, from up to 10 000 draws), in place
   /// of the graph's meet-point candidates and the joint solve. For the benchmark.
   int sampled_handoffs = 0;
+  /// SSG: legs run at the same time where that is safe. A leg that only moves an arm
+  /// (the receiver to where it approaches from, an arm home after it backed off) starts
+  /// as soon as its arm is free; any other leg when its arm is free and every such leg
+  /// before it has ended (the handoffs and the object's moves keep their order). A leg
+  /// that would start before the legs planned before it have ended does so only when a
+  /// certified space-time check shows that it touches no arm that moves meanwhile, nor
+  /// the object where it is then; else it waits for them. Off by default (one arm moves
+  /// at a time): the MOVO handoff then runs 21.9 s instead of 32.3, but plans in about
+  /// 5.5 ms instead of 2.3 (see the README).
+  bool overlap = false;
   /// When set, called as the plan enters each stage, with its name: "arm sequence",
   /// "pick by <arm>", "handoff <giver> -> <receiver>", "place by <arm>".
   std::function<void(const std::string& stage)> progress;
@@ -154,6 +164,10 @@ private:
   /// that another sequence may avoid (the arm that could not pick or place, the handoff).
   TaskPlan planAlong(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options,
                      const SequenceExclusions& without, SequenceExclusions& blocked);
+  /// ManipulationOptions::overlap on a plan planned one arm at a time: moves its legs'
+  /// start times and its events earlier (see there). @p start_pose: the object's at the
+  /// start of the plan.
+  void overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& start_pose);
   void build();
   /// Where scene robot @p r's base is, by the graph (a mobile base may have moved).
   Eigen::Isometry3d basePose(std::size_t r) const;

@@ -1504,6 +1504,83 @@ double CollisionWorld::objectDistance(int a, const std::string& id, double cap) 
   return best;
 }
 
+namespace
+{
+/// Arm @p arm's part @p k (its elements in order, then its held object), or null.
+template <class Arm>
+auto partOf(const Arm& arm, int k) -> decltype(arm.elements[0].get())
+{
+  if (k >= 0 && static_cast<std::size_t>(k) < arm.elements.size())
+    return arm.elements[static_cast<std::size_t>(k)].get();
+  return static_cast<std::size_t>(k) == arm.elements.size() ? arm.held.get() : nullptr;
+}
+
+/// Calls @p f(part, index, world channel) for each part of @p arm.
+template <class Arm, class F>
+void forEachIndexedPart(const Arm& arm, int world_piece, F&& f)
+{
+  for (std::size_t k = 0; k < arm.elements.size(); ++k)
+    f(*arm.elements[k], static_cast<int>(k), arm.elements[k]->channel);
+  if (arm.held)
+    f(*arm.held, static_cast<int>(arm.elements.size()), arm.channel(world_piece, arm.heldPiece()));
+}
+}  // namespace
+
+std::vector<CollisionWorld::PartGap> CollisionWorld::nearParts(int a, int b, const std::vector<double>& reach_a,
+                                                               const std::vector<double>& reach_b) const
+{
+  const Impl& w = *impl_;
+  w.poseOthers(-1);
+  const Impl::Arm &x = w.arms.at(a), &y = w.arms.at(b);
+  const double most_b = reach_b.empty() ? 0.0 : *std::max_element(reach_b.begin(), reach_b.end());
+  std::vector<PartGap> out;
+  forEachIndexedPart(x, Impl::kWorld, [&](const Impl::Element& e, int pe, int ce) {
+    const double re = reach_a.at(static_cast<std::size_t>(ce));
+    if (boxDistance2(e.lo, e.hi, y.lo, y.hi) >= (re + most_b) * (re + most_b))
+      return;
+    forEachIndexedPart(y, Impl::kWorld, [&](const Impl::Element& f, int pf, int cf) {
+      const double cap = re + reach_b.at(static_cast<std::size_t>(cf));
+      const double d = w.distance(e, f, cap);
+      if (d < cap)
+        out.push_back({pe, pf, ce, cf, d});
+    });
+  });
+  return out;
+}
+
+std::vector<CollisionWorld::PartGap> CollisionWorld::nearObject(int a, const std::string& id,
+                                                                const std::vector<double>& reach_a) const
+{
+  const Impl& w = *impl_;
+  std::vector<PartGap> out;
+  const auto it = w.objects.find(id);
+  if (it == w.objects.end())
+    return out;
+  w.poseOthers(-1);
+  forEachIndexedPart(w.arms.at(a), Impl::kWorld, [&](const Impl::Element& e, int pe, int ce) {
+    const double cap = reach_a.at(static_cast<std::size_t>(ce));
+    const double d = w.distance(e, *it->second, cap);
+    if (d < cap)
+      out.push_back({pe, -1, ce, -1, d});
+  });
+  return out;
+}
+
+double CollisionWorld::partDistance(int a, int part_a, int b, int part_b, const std::string& id, double cap) const
+{
+  const Impl& w = *impl_;
+  w.poseOthers(-1);
+  const Impl::Element* e = partOf(w.arms.at(a), part_a);
+  const Impl::Element* f = nullptr;
+  if (b >= 0)
+    f = partOf(w.arms.at(b), part_b);
+  else if (const auto it = w.objects.find(id); it != w.objects.end())
+    f = it->second.get();
+  if (!e || !f)
+    throw std::invalid_argument("partDistance: no part " + std::to_string(!e ? part_a : part_b));
+  return w.distance(*e, *f, cap);
+}
+
 std::vector<SweepChannel> CollisionWorld::sweepChannels(int a) const
 {
   const Impl::Arm& arm = impl_->arms.at(a);

@@ -1062,9 +1062,307 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
   if (!goHome(last, back(last, cw.configuration(cl)), r))
     return finish(taskCode(r.code), world_.arms()[last].id + " retreat: " + r.message);
 
+  if (opt.overlap && !opt.centralized)
+  {
+    const auto tm = Clock::now();
+    overlapLegs(tp, start_pose);
+    t_motion += ms(tm, Clock::now());
+  }
   return finish(TaskCode::SUCCESS, std::to_string(tp.sequence.size()) + " arms, " +
                                        std::to_string(tp.meet_points.size()) + " handoffs, " +
                                        std::to_string(tp.legs.size()) + " legs");
+}
+
+namespace
+{
+/// One arm's legs on a plan's clock, in time order.
+struct ArmTimeline
+{
+  int collision_arm = -1;
+  std::vector<double> start_q;  ///< before its first leg
+  std::vector<const Leg*> legs;
+  std::vector<double> starts;   ///< [s], one per leg
+
+  std::vector<double> at(double t) const
+  {
+    std::vector<double> q = start_q;
+    for (std::size_t k = 0; k < legs.size() && starts[k] <= t; ++k)
+      q = legs[k]->trajectory.at(t - starts[k]);
+    return q;
+  }
+  bool movesIn(double t0, double t1) const
+  {
+    for (std::size_t k = 0; k < legs.size(); ++k)
+      if (starts[k] < t1 - 1e-9 && starts[k] + legs[k]->trajectory.duration() > t0 + 1e-9)
+        return true;
+    return false;
+  }
+  /// How far each joint gets from @p q over [t0, t1]: the most of |q_j(s) - q_j|
+  /// (the trajectories are linear between their points).
+  std::vector<double> excursion(double t0, double t1, const std::vector<double>& q) const
+  {
+    std::vector<double> most(q.size(), 0.0);
+    const auto widen = [&](const std::vector<double>& x) {
+      for (std::size_t j = 0; j < q.size(); ++j)
+        most[j] = std::max(most[j], std::abs(x[j] - q[j]));
+    };
+    widen(at(t0));
+    widen(at(t1));
+    for (std::size_t k = 0; k < legs.size(); ++k)
+    {
+      const Trajectory& tr = legs[k]->trajectory;
+      if (starts[k] >= t1 || starts[k] + tr.duration() <= t0)
+        continue;
+      auto p = std::upper_bound(tr.t.begin(), tr.t.end(), t0 - starts[k]);
+      for (; p != tr.t.end() && *p + starts[k] < t1; ++p)
+        widen(tr.q[static_cast<std::size_t>(p - tr.t.begin())]);
+    }
+    return most;
+  }
+};
+}  // namespace
+
+void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& start_pose)
+{
+  std::vector<Leg>& legs = tp.legs;
+  const std::size_t n = legs.size();
+  const auto end = [&](std::size_t k) { return legs[k].start_time + legs[k].trajectory.duration(); };
+  // The legs that only move an arm: the receiver's to where it approaches from, and an
+  // arm's way home after it backed off the object (their grippers kept clear of it).
+  std::vector<bool> free(n, false);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    std::ptrdiff_t prev = -1, next = -1;
+    for (std::size_t j = 0; j < n; ++j)
+      if (legs[j].arm == legs[k].arm)
+      {
+        if (j < k)
+          prev = static_cast<std::ptrdiff_t>(j);
+        else if (j > k && next < 0)
+          next = static_cast<std::ptrdiff_t>(j);
+      }
+    free[k] = (legs[k].purpose == "receive" && next >= 0 && legs[next].purpose == "approach") ||
+              (legs[k].purpose == "retreat" && prev >= 0 && legs[prev].purpose == "back off");
+  }
+  // Each event comes at the end of a leg (the last that ends then); a grasp holds the
+  // object as the arm's next transfer leg does.
+  struct Event
+  {
+    GraspEvent::Kind kind;
+    int arm;
+    std::size_t after;  // leg
+    Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
+  };
+  std::vector<Event> events;
+  for (const auto& ev : tp.events)
+  {
+    std::ptrdiff_t after = -1;
+    for (std::size_t k = 0; k < n; ++k)
+      if (std::abs(end(k) - ev.time) < 1e-9)
+        after = static_cast<std::ptrdiff_t>(k);
+    if (after < 0)
+      return;  // (not a plan of one arm at a time: left as it is)
+    Event e{ev.kind, ev.arm, static_cast<std::size_t>(after)};
+    for (std::size_t k = e.after + 1; k < n && ev.kind == GraspEvent::GRASP; ++k)
+      if (legs[k].arm == ev.arm && legs[k].kind == Leg::TRANSFER)
+      {
+        e.grasp = legs[k].grasp;
+        break;
+      }
+    events.push_back(e);
+  }
+  CollisionWorld& cw = *collision_;
+  reset();
+  const BodySpec* body = world_.scene().object(tp.object);
+  // Where the object rests after the last release: where its last holder let it go.
+  Eigen::Isometry3d put_down = start_pose;
+  if (!events.empty() && events.back().kind == GraspEvent::RELEASE)
+  {
+    const Event& last = events.back();
+    Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
+    for (const auto& e : events)
+      if (e.kind == GraspEvent::GRASP && e.arm == last.arm)
+        grasp = e.grasp;
+    const int c = collision_arm_[static_cast<std::size_t>(last.arm)];
+    put_down = cw.toolPose(c, legs[last.after].trajectory.q.back()) * grasp;
+  }
+
+  std::map<int, ArmTimeline> arms;  // World arm -> its legs placed so far
+  for (const auto& leg : legs)
+    if (!arms.count(leg.arm))
+    {
+      ArmTimeline& a = arms[leg.arm];
+      a.collision_arm = collision_arm_[static_cast<std::size_t>(leg.arm)];
+      a.start_q = leg.trajectory.q.front();
+    }
+  std::vector<double> start(n, 0.0);
+  std::vector<bool> placed(n, false);
+  const auto placedEnd = [&](std::size_t k) { return start[k] + legs[k].trajectory.duration(); };
+  // The object at time t, with the events of the legs placed: its holder (-1: none) and
+  // grasp, or where it rests.
+  const auto objectAt = [&](double t, Eigen::Isometry3d& pose) {
+    int holder = -1;
+    bool grasped = false;
+    pose = start_pose;
+    for (const auto& e : events)
+    {
+      if (!placed[e.after] || placedEnd(e.after) > t + 1e-9)
+        break;  // (events keep their order)
+      if (e.kind == GraspEvent::GRASP)
+      {
+        holder = e.arm;
+        pose = e.grasp;
+        grasped = true;
+      }
+      else if (e.arm == holder)
+        holder = -1;
+    }
+    if (holder < 0 && grasped)
+      pose = put_down;
+    return holder;
+  };
+  // Leg k placed at start[k], before `until` (when the legs placed before it end): the
+  // certified space-time check of its arm over [start[k], until] against the arms that
+  // move then and, for a leg that only moves an arm, the object where it is (held: its
+  // holder too), between the events. Over a time span, every part of an arm stays within
+  // its channel's radii times the joints' excursions from where they are at the middle
+  // (CollisionWorld::sweepChannels); two parts whose distance there is more than that
+  // of both cannot meet in the span. The pairs that this does not clear are checked
+  // again on each half of the span, and so on; a pair not cleared on a span of 1 ms, or
+  // that touches, is a clash.
+  const auto clash = [&](std::size_t k, double until) {
+    const int mine = legs[k].arm;
+    std::set<int> others;
+    for (const auto& [a, tl] : arms)
+      if (a != mine && tl.movesIn(start[k], until))
+        others.insert(a);
+    // The spans between the events, and whoever holds the object in each.
+    std::vector<double> cuts{start[k]};
+    for (const auto& e : events)
+      if (placed[e.after] && placedEnd(e.after) > start[k] + 1e-9 && placedEnd(e.after) < until - 1e-9)
+        cuts.push_back(placedEnd(e.after));
+    cuts.push_back(until);
+    Eigen::Isometry3d pose;
+    if (free[k])
+      for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
+      {
+        const int h = objectAt(cuts[s] + 1e-9, pose);
+        if (h >= 0 && h != mine)
+          others.insert(h);
+      }
+    if (others.empty() && !free[k])
+      return false;
+    constexpr double MIN_SPAN = 1e-3;  // [s]
+    struct Part
+    {
+      const ArmTimeline* tl;
+      int arm;  // collision world
+      std::vector<SweepChannel> channels;
+      /// Per channel: how far its parts may get over [t0, t1] from where they are at q.
+      std::vector<double> reach(double t0, double t1, const std::vector<double>& q) const
+      {
+        const std::vector<double> dq = tl->excursion(t0, t1, q);
+        std::vector<double> out(channels.size(), 1e-6);  // (a touch is found at once)
+        for (std::size_t c = 0; c < channels.size(); ++c)
+          for (std::size_t j = 0; j < dq.size(); ++j)
+            out[c] += channels[c].radii[j] * dq[j];
+        return out;
+      }
+    };
+    std::vector<Part> parts;  // mine first
+    for (int a : std::vector<int>{mine})
+      parts.push_back({&arms.at(a), arms.at(a).collision_arm, {}});
+    for (int a : others)
+      parts.push_back({&arms.at(a), arms.at(a).collision_arm, {}});
+    // The pairs to check: (index into parts of the other arm, or -1 for the free object;
+    // the gap found at the span above).
+    using Gap = std::pair<int, CollisionWorld::PartGap>;
+    bool loose = false;
+    std::function<bool(double, double, const std::vector<Gap>*)> clear = [&](double t0, double t1,
+                                                                             const std::vector<Gap>* pairs) {
+      const double tm = 0.5 * (t0 + t1);
+      std::vector<std::vector<double>> reach;
+      for (const Part& p : parts)
+      {
+        const std::vector<double> q = p.tl->at(tm);
+        cw.setConfiguration(p.arm, q);
+        reach.push_back(p.reach(t0, t1, q));
+      }
+      std::vector<Gap> gaps;
+      if (!pairs)
+      {
+        for (std::size_t x = 1; x < parts.size(); ++x)
+          for (const auto& g : cw.nearParts(parts[0].arm, parts[x].arm, reach[0], reach[x]))
+            gaps.emplace_back(static_cast<int>(x), g);
+        if (loose)
+          for (const auto& g : cw.nearObject(parts[0].arm, tp.object, reach[0]))
+            gaps.emplace_back(-1, g);
+      }
+      else
+        for (const auto& [x, g] : *pairs)
+        {
+          const double cap = reach[0][static_cast<std::size_t>(g.channel_a)] +
+                             (x < 0 ? 0.0 : reach[static_cast<std::size_t>(x)][static_cast<std::size_t>(g.channel_b)]);
+          Gap now(x, g);
+          now.second.distance = cw.partDistance(parts[0].arm, g.part_a, x < 0 ? -1 : parts[static_cast<std::size_t>(x)].arm,
+                                                g.part_b, tp.object, cap);
+          if (now.second.distance < cap)
+            gaps.push_back(now);
+        }
+      for (const auto& [x, g] : gaps)
+        if (g.distance <= 0.0)
+          return false;
+      if (gaps.empty())
+        return true;
+      if (t1 - t0 < MIN_SPAN)
+        return false;
+      return clear(t0, tm, &gaps) && clear(tm, t1, &gaps);
+    };
+    for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
+    {
+      // The object as it is in this span.
+      const int holder = objectAt(cuts[s] + 1e-9, pose);
+      for (const auto& [a, tl] : arms)
+        if (cw.holding(tl.collision_arm))
+          cw.detach(tl.collision_arm, false);
+      cw.removeObject(tp.object);
+      if (holder >= 0)
+        cw.attach(arms.at(holder).collision_arm, tp.object, body->shape, pose);
+      else
+        cw.addObject({tp.object, body->shape, pose});
+      loose = free[k] && holder < 0;
+      for (Part& p : parts)
+        p.channels = cw.sweepChannels(p.arm);
+      if (!clear(cuts[s], cuts[s + 1], nullptr))
+        return true;
+    }
+    return false;
+  };
+
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const ArmTimeline& own = arms.at(legs[k].arm);
+    double ready = own.legs.empty() ? 0.0 : own.starts.back() + own.legs.back()->trajectory.duration();
+    double after_all = 0.0;
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      after_all = std::max(after_all, placedEnd(j));
+      if (!free[k] && !free[j])
+        ready = std::max(ready, placedEnd(j));
+    }
+    start[k] = ready;
+    placed[k] = true;
+    ArmTimeline& tl = arms.at(legs[k].arm);
+    tl.legs.push_back(&legs[k]);
+    tl.starts.push_back(ready);
+    if (ready < after_all - 1e-9 && clash(k, after_all))
+      start[k] = tl.starts.back() = after_all;
+  }
+  reset();
+  for (std::size_t k = 0; k < n; ++k)
+    legs[k].start_time = start[k];
+  for (std::size_t e = 0; e < events.size(); ++e)
+    tp.events[e].time = placedEnd(events[e].after);
 }
 
 namespace

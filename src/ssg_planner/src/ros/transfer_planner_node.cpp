@@ -219,6 +219,7 @@ void TransferPlannerNode::plan(GoalHandle gh)
     return reject(ssg_msgs::ResultCode::INVALID_INPUT, "time_limit must be finite and not negative");
   o.motion.time_limit = goal->time_limit > 0.0 ? goal->time_limit : 5.0;
   o.motion.seed = goal->seed ? goal->seed : 1;
+  o.overlap = goal->overlap;
   o.motion.canceled = [this] { return cancel_active_.load(); };
   o.progress = [&gh](const std::string& stage) { publishStage(gh, stage); };
 
