@@ -1006,7 +1006,7 @@ TEST(Manipulation, SpaceTimeCheckFindsArmsThatMeetOnlyWhenBothMove)
   EXPECT_DOUBLE_EQ(apart.offsets[1], 0.0);
 
   // A brush between samples: both swing out and back, just far enough to touch for a
-  // moment, at 2.5 s. Sampled every 1 s they never touch; the check, asked for steps of
+  // moment, at 2.5 s. Sampled every 1 s they never touch; the check, asked for spans of
   // up to 1 s, still finds it.
   const int c2 = planner.collisionArm(1), c3 = planner.collisionArm(2);
   auto touch = [&](double phi) {

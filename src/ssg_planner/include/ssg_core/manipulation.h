@@ -199,10 +199,11 @@ struct Schedule
 /// Schedules task plans (thesis Fig. 3.5, Scheme 2): a plan whose robots and object
 /// share none with the plans already placed runs from time 0 when a certified
 /// space-time check shows that its arms (and held object) never touch theirs, nor the
-/// objects put down; else it starts when they have all ended. The check steps in time by at most @p dt [s],
-/// less where the parts' distance and the arms' speed bounds need it (see
-/// manipulation.cpp). Failed plans are skipped (offset 0, not concurrent).
-Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>& plans, double dt = 0.05);
+/// objects put down; else it starts when they have all ended. The check (the one
+/// ManipulationOptions::overlap uses; see manipulation.cpp) takes spans of at most @p dt
+/// [s], halved where the parts' distance and how far they may move need it. Failed
+/// plans are skipped (offset 0, not concurrent).
+Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>& plans, double dt = 0.1);
 
 /// The plan as the JSON of `ssg_plan --json` (schema in the README).
 std::string planJson(const World& world, const ManipulationPlanner& planner, const std::vector<TaskPlan>& plans,

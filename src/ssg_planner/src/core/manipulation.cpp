@@ -1120,6 +1120,102 @@ struct ArmTimeline
     return most;
   }
 };
+
+/// An arm in a certified space-time check: where its timeline has it, and how far its
+/// parts may get from there (its world channels, with what it holds then).
+struct Mover
+{
+  const ArmTimeline* tl = nullptr;
+  int arm = -1;  ///< collision world
+  std::vector<SweepChannel> channels;
+
+  /// Per channel: how far its parts may get over [t0, t1] from where they are at @p q.
+  std::vector<double> reach(double t0, double t1, const std::vector<double>& q) const
+  {
+    const std::vector<double> dq = tl->excursion(t0, t1, q);
+    std::vector<double> out(channels.size(), 1e-6);  // (a touch is found at once)
+    for (std::size_t c = 0; c < channels.size(); ++c)
+      if (channels[c].world)  // (the parts' own)
+        for (std::size_t j = 0; j < dq.size(); ++j)
+          out[c] += channels[c].radii[j] * dq[j];
+    return out;
+  }
+};
+
+/// The certified space-time check over [t0, t1], with the world's objects and what the
+/// arms hold as they are throughout: that no part of an arm of @p mine meets one of an
+/// arm of @p theirs, nor the arm of each pair of @p loose its free object. Over a span,
+/// every part of an arm stays within its channel's radii times the joints' excursions
+/// from where they are at the middle (CollisionWorld::sweepChannels); two parts whose
+/// distance there is more than that of both cannot meet in the span. Spans of at most
+/// @p piece [s] are checked so; the pairs that are not cleared, again on each half of
+/// the span, and so on; a pair not cleared on a span of 1 ms, or that touches, is a
+/// clash. (On the MOVO handoff, spans of 0.1 s took a third of the work of spans from
+/// event to event, whose first halvings clear almost no pair.) Leaves the movers where
+/// they are at some time of the span.
+bool clearOver(CollisionWorld& cw, const std::vector<Mover>& mine, const std::vector<Mover>& theirs,
+               const std::vector<std::pair<const Mover*, std::string>>& loose, double t0, double t1, double piece)
+{
+  constexpr double MIN_SPAN = 1e-3;  // [s]
+  std::vector<const Mover*> all;
+  for (const auto* group : {&mine, &theirs})
+    for (const Mover& m : *group)
+      all.push_back(&m);
+  const auto index = [&](const Mover* m) {
+    return static_cast<std::size_t>(std::find(all.begin(), all.end(), m) - all.begin());
+  };
+  struct Pair
+  {
+    std::size_t a, b;           // movers; b == all.size(): a's loose object
+    const std::string* object;  // (then)
+    CollisionWorld::PartGap gap;
+  };
+  std::function<bool(double, double, const std::vector<Pair>*)> clear = [&](double s0, double s1,
+                                                                            const std::vector<Pair>* pairs) {
+    const double sm = 0.5 * (s0 + s1);
+    std::vector<std::vector<double>> reach;
+    for (const Mover* m : all)
+    {
+      const std::vector<double> q = m->tl->at(sm);
+      cw.setConfiguration(m->arm, q);
+      reach.push_back(m->reach(s0, s1, q));
+    }
+    std::vector<Pair> near;
+    if (!pairs)
+    {
+      for (std::size_t a = 0; a < mine.size(); ++a)
+        for (std::size_t b = mine.size(); b < all.size(); ++b)
+          for (const auto& g : cw.nearParts(all[a]->arm, all[b]->arm, reach[a], reach[b]))
+            near.push_back({a, b, nullptr, g});
+      for (const auto& [m, object] : loose)
+        for (const auto& g : cw.nearObject(m->arm, object, reach[index(m)]))
+          near.push_back({index(m), all.size(), &object, g});
+    }
+    else
+      for (Pair p : *pairs)
+      {
+        const auto ra = static_cast<std::size_t>(p.gap.channel_a);
+        const bool object = p.b == all.size();
+        const double cap = reach[p.a][ra] + (object ? 0.0 : reach[p.b][static_cast<std::size_t>(p.gap.channel_b)]);
+        p.gap.distance = cw.partDistance(all[p.a]->arm, p.gap.part_a, object ? -1 : all[p.b]->arm, p.gap.part_b,
+                                         object ? *p.object : std::string(), cap);
+        if (p.gap.distance < cap)
+          near.push_back(p);
+      }
+    for (const Pair& p : near)
+      if (p.gap.distance <= 0.0)
+        return false;
+    if (near.empty())
+      return true;
+    if (s1 - s0 < MIN_SPAN)
+      return false;
+    return clear(s0, sm, &near) && clear(sm, s1, &near);
+  };
+  for (double s = t0; s < t1 - 1e-9; s += piece)
+    if (!clear(s, std::min(s + piece, t1), nullptr))
+      return false;
+  return true;
+}
 }  // namespace
 
 void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& start_pose)
@@ -1222,14 +1318,9 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
     return holder;
   };
   // Leg k placed at start[k], before `until` (when the legs placed before it end): the
-  // certified space-time check of its arm over [start[k], until] against the arms that
-  // move then and, for a leg that only moves an arm, the object where it is (held: its
-  // holder too), between the events. Over a time span, every part of an arm stays within
-  // its channel's radii times the joints' excursions from where they are at the middle
-  // (CollisionWorld::sweepChannels); two parts whose distance there is more than that
-  // of both cannot meet in the span. The pairs that this does not clear are checked
-  // again on each half of the span, and so on; a pair not cleared on a span of 1 ms, or
-  // that touches, is a clash.
+  // certified space-time check (clearOver) of its arm over [start[k], until] against the
+  // arms that move then and, for a leg that only moves an arm, the object where it is
+  // (held: its holder too), span by span between the events.
   const auto clash = [&](std::size_t k, double until) {
     const int mine = legs[k].arm;
     std::set<int> others;
@@ -1252,72 +1343,9 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
       }
     if (others.empty() && !free[k])
       return false;
-    constexpr double MIN_SPAN = 1e-3;  // [s]
-    struct Part
-    {
-      const ArmTimeline* tl;
-      int arm;  // collision world
-      std::vector<SweepChannel> channels;
-      /// Per channel: how far its parts may get over [t0, t1] from where they are at q.
-      std::vector<double> reach(double t0, double t1, const std::vector<double>& q) const
-      {
-        const std::vector<double> dq = tl->excursion(t0, t1, q);
-        std::vector<double> out(channels.size(), 1e-6);  // (a touch is found at once)
-        for (std::size_t c = 0; c < channels.size(); ++c)
-          for (std::size_t j = 0; j < dq.size(); ++j)
-            out[c] += channels[c].radii[j] * dq[j];
-        return out;
-      }
-    };
-    std::vector<Part> parts;  // mine first
-    for (int a : std::vector<int>{mine})
-      parts.push_back({&arms.at(a), arms.at(a).collision_arm, {}});
+    std::vector<Mover> me{{&arms.at(mine), arms.at(mine).collision_arm, {}}}, them;
     for (int a : others)
-      parts.push_back({&arms.at(a), arms.at(a).collision_arm, {}});
-    // The pairs to check: (index into parts of the other arm, or -1 for the free object;
-    // the gap found at the span above).
-    using Gap = std::pair<int, CollisionWorld::PartGap>;
-    bool loose = false;
-    std::function<bool(double, double, const std::vector<Gap>*)> clear = [&](double t0, double t1,
-                                                                             const std::vector<Gap>* pairs) {
-      const double tm = 0.5 * (t0 + t1);
-      std::vector<std::vector<double>> reach;
-      for (const Part& p : parts)
-      {
-        const std::vector<double> q = p.tl->at(tm);
-        cw.setConfiguration(p.arm, q);
-        reach.push_back(p.reach(t0, t1, q));
-      }
-      std::vector<Gap> gaps;
-      if (!pairs)
-      {
-        for (std::size_t x = 1; x < parts.size(); ++x)
-          for (const auto& g : cw.nearParts(parts[0].arm, parts[x].arm, reach[0], reach[x]))
-            gaps.emplace_back(static_cast<int>(x), g);
-        if (loose)
-          for (const auto& g : cw.nearObject(parts[0].arm, tp.object, reach[0]))
-            gaps.emplace_back(-1, g);
-      }
-      else
-        for (const auto& [x, g] : *pairs)
-        {
-          const double cap = reach[0][static_cast<std::size_t>(g.channel_a)] +
-                             (x < 0 ? 0.0 : reach[static_cast<std::size_t>(x)][static_cast<std::size_t>(g.channel_b)]);
-          Gap now(x, g);
-          now.second.distance = cw.partDistance(parts[0].arm, g.part_a, x < 0 ? -1 : parts[static_cast<std::size_t>(x)].arm,
-                                                g.part_b, tp.object, cap);
-          if (now.second.distance < cap)
-            gaps.push_back(now);
-        }
-      for (const auto& [x, g] : gaps)
-        if (g.distance <= 0.0)
-          return false;
-      if (gaps.empty())
-        return true;
-      if (t1 - t0 < MIN_SPAN)
-        return false;
-      return clear(t0, tm, &gaps) && clear(tm, t1, &gaps);
-    };
+      them.push_back({&arms.at(a), arms.at(a).collision_arm, {}});
     for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
     {
       // The object as it is in this span.
@@ -1330,10 +1358,13 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
         cw.attach(arms.at(holder).collision_arm, tp.object, body->shape, pose);
       else
         cw.addObject({tp.object, body->shape, pose});
-      loose = free[k] && holder < 0;
-      for (Part& p : parts)
-        p.channels = cw.sweepChannels(p.arm);
-      if (!clear(cuts[s], cuts[s + 1], nullptr))
+      for (auto* group : {&me, &them})
+        for (Mover& m : *group)
+          m.channels = cw.sweepChannels(m.arm);
+      std::vector<std::pair<const Mover*, std::string>> loose;
+      if (free[k] && holder < 0)
+        loose.emplace_back(&me[0], tp.object);
+      if (!clearOver(cw, me, them, loose, cuts[s], cuts[s + 1], 0.1))
         return true;
     }
     return false;
@@ -1429,99 +1460,85 @@ Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>
         placed_pose[p] = cw.toolPose(planner.collisionArm(static_cast<std::size_t>(ev.arm)), q) * grasp;
       }
     }
-  // A certified space-time check of plan i against the plans `others`: at time t every
-  // arm is where its plan has it (the others at home), each held object in its gripper,
-  // each object put down by then where it was put. Over [t, t + h] no point of an arm
-  // that moves then travels more than h * rate (rate = sum_j sweepRadii_j velocity_j,
-  // the velocity limits that the trajectories keep), so two parts of different plans d
-  // apart at t cannot meet while h * (the sum of their rates) < d. Each step is the
-  // longest that this clears, up to dt, and ends at the next grasp or release (which
-  // change the parts); a pair that a step of 1 ms cannot clear (or that touches) is a
-  // clash. Contacts within a plan were checked by its planning.
+  // A certified space-time check (clearOver) of plan i against the plans `others`:
+  // every arm where its plan has it (the others at home), each held object in its
+  // gripper, each object put down by then where it was put, span by span between the
+  // plans' grasps and releases, in spans of at most dt first. Contacts within a plan were
+  // checked by its planning.
   auto clash = [&](std::size_t i, const std::vector<std::size_t>& others) {
     std::vector<std::size_t> all(others);
     all.push_back(i);
+    std::map<std::pair<std::size_t, int>, ArmTimeline> timelines;  // (plan, World arm), on one clock
+    std::vector<double> cuts{0.0};
     double end = 0.0;
     for (std::size_t p : all)
+    {
       end = std::max(end, sc.offsets[p] + planEnd(plans[p]));
-    constexpr double MIN_STEP = 1e-3;  // [s]
-    struct Part
+      for (int a : plans[p].sequence)
+      {
+        ArmTimeline& tl = timelines[{p, a}];
+        tl.collision_arm = planner.collisionArm(static_cast<std::size_t>(a));
+        tl.start_q = planner.home(static_cast<std::size_t>(a));
+        for (const auto& leg : plans[p].legs)
+          if (leg.arm == a)
+          {
+            tl.legs.push_back(&leg);
+            tl.starts.push_back(sc.offsets[p] + leg.start_time);
+          }
+      }
+      for (const auto& ev : plans[p].events)
+        cuts.push_back(sc.offsets[p] + ev.time);
+    }
+    cuts.push_back(end);
+    std::sort(cuts.begin(), cuts.end());
+    for (std::size_t a = 0; a < world.arms().size(); ++a)
     {
-      int arm;      // collision-world arm
-      double rate;  // how fast its points may move over [t, t + dt] [m/s]
-    };
-    bool hit = false;
-    for (double t = 0.0; t <= end + 1e-9 && !hit;)
+      const int c = planner.collisionArm(a);
+      if (cw.holding(c))
+        cw.detach(c, false);
+      cw.setConfiguration(c, planner.home(a));
+    }
+    for (std::size_t s = 0; s + 1 < cuts.size(); ++s)
     {
-      double step = dt;
-      std::vector<int> holding;
-      std::vector<Part> mine, theirs;
-      for (std::size_t a = 0; a < world.arms().size(); ++a)
-        cw.setConfiguration(planner.collisionArm(a), planner.home(a));
+      const double t = cuts[s];
+      if (cuts[s + 1] - t < 1e-9 || t >= end)
+        continue;
+      // The objects as they are in this span (events within 1e-9 s count as come).
+      for (const auto& [key, tl] : timelines)
+        if (cw.holding(tl.collision_arm))
+          cw.detach(tl.collision_arm, false);
+      std::vector<Mover> mine, theirs;
+      const auto placed = [&](std::size_t p) { return t - sc.offsets[p] + 1e-9 >= placed_at[p]; };
       for (std::size_t p : all)
       {
         const double local = t - sc.offsets[p];
-        for (const auto& ev : plans[p].events)
-          if (ev.time > local + 1e-9)
-            step = std::min(step, ev.time - local);
         const BodySpec* body = world.scene().object(plans[p].object);
         cw.removeObject(plans[p].object);  // not where the scene had it, or planned around there
         Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
-        // (Events within 1e-9 s count as come: the steps end at them.)
         const int h = local >= 0.0 ? holderAt(plans[p], local + 1e-9, grasp) : -1;
-        for (int a : plans[p].sequence)
-        {
-          const int c = planner.collisionArm(static_cast<std::size_t>(a));
-          std::vector<double> q;
-          if (local >= 0.0 && configurationAt(plans[p], a, local, q))
-            cw.setConfiguration(c, q);
-          if (a == h)
-          {
-            cw.attach(c, plans[p].object, body->shape, grasp);
-            holding.push_back(c);
-          }
-          bool moving = false;
-          for (const auto& leg : plans[p].legs)
-            moving |= leg.arm == a && leg.start_time < local + dt && leg.start_time + leg.trajectory.duration() > local;
-          double rate = 0.0;
-          if (moving)
-          {
-            const auto radii = cw.sweepRadii(c);  // with the held object
-            const auto& limits = cw.armModel(c).limits();
-            for (std::size_t j = 0; j < radii.size(); ++j)
-              rate += radii[j] * limits[j].velocity;
-          }
-          (p == i ? mine : theirs).push_back({c, rate});
-        }
-        if (h < 0 && local + 1e-9 >= placed_at[p])
+        if (h >= 0)
+          cw.attach(planner.collisionArm(static_cast<std::size_t>(h)), plans[p].object, body->shape, grasp);
+        else if (placed(p))
           cw.addObject({plans[p].object, body->shape, placed_pose[p]});
       }
-      // Each pair of parts of plan i and of another plan at distance d (computed up to
-      // what a step of dt could close) bounds the step.
-      auto keep = [&](double d, double closing) {
-        if (d <= 0.0)
-          hit = true;
-        else if (closing > 0.0)
-          step = std::min(step, d / closing);
-      };
-      const auto reach = [&](double closing) { return closing * dt + 1e-6; };
-      const auto placed = [&](std::size_t p) { return t - sc.offsets[p] + 1e-9 >= placed_at[p]; };
-      for (const Part& x : mine)
-        for (const Part& y : theirs)
-          keep(cw.armsDistance(x.arm, y.arm, reach(x.rate + y.rate)), x.rate + y.rate);
+      for (std::size_t p : all)
+        for (int a : plans[p].sequence)
+        {
+          const ArmTimeline& tl = timelines.at({p, a});
+          (p == i ? mine : theirs).push_back({&tl, tl.collision_arm, cw.sweepChannels(tl.collision_arm)});
+        }
+      std::vector<std::pair<const Mover*, std::string>> loose;
       for (std::size_t p : others)
         if (placed(p))
-          for (const Part& x : mine)
-            keep(cw.objectDistance(x.arm, plans[p].object, reach(x.rate)), x.rate);
+          for (const Mover& m : mine)
+            loose.emplace_back(&m, plans[p].object);
       if (placed(i))
-        for (const Part& y : theirs)
-          keep(cw.objectDistance(y.arm, plans[i].object, reach(y.rate)), y.rate);
-      for (int c : holding)
-        cw.detach(c, false);
-      hit |= step < MIN_STEP;
-      t += step;
+        for (const Mover& m : theirs)
+          loose.emplace_back(&m, plans[i].object);
+      if (!clearOver(cw, mine, theirs, loose, t, cuts[s + 1], dt))
+        return true;
     }
-    return hit;
+    return false;
   };
   for (std::size_t i = 0; i < plans.size(); ++i)
   {
