@@ -1160,15 +1160,15 @@ TEST(Manipulation, OverlappedLegsRunSoonerAndStaySound)
 
 TEST(Manipulation, OverlapWaitsWhereArmsWouldMeet)
 {
-  // The cereal of the three tables, seeds 2 and 3: the receiver would come to the
+  // The cereal of the three tables, seeds 2 to 4: the receiver would come to the
   // handoff while the giver takes the cereal out of its clutter, but the space-time check
   // has it wait until the legs before it end. Started when its arm is free, the plan
-  // replayed has the arms touch. (The check is conservative: on seed 4 it has the
-  // receiver wait too, where the replay finds no contact.)
+  // replayed has the giver's arm, or the cereal it carries, touch the receiver waiting
+  // there.
   const ssg::World world = load("movo_three_tables");
   ssg::ManipulationPlanner planner(world);
   const auto& task = world.scene().tasks.at(1);
-  for (std::uint64_t seed = 2; seed <= 3; ++seed)
+  for (std::uint64_t seed = 2; seed <= 4; ++seed)
   {
     SCOPED_TRACE("seed " + std::to_string(seed));
     ssg::ManipulationOptions o;
@@ -1187,7 +1187,8 @@ TEST(Manipulation, OverlapWaitsWhereArmsWouldMeet)
     receive->start_time = 0.0;  // its arm's first leg: free from the start
     const auto problems = ssg::checkPlan(world, tp, task.goal);
     ASSERT_FALSE(problems.empty());
-    EXPECT_NE(problems[0].find("contact movo/left"), std::string::npos) << problems[0];
+    EXPECT_NE(problems[0].find("(movo/left to meet point): contact"), std::string::npos) << problems[0];
+    EXPECT_NE(problems[0].find("movo/right"), std::string::npos) << problems[0];
   }
 }
 

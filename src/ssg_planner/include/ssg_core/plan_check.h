@@ -8,7 +8,8 @@
 /// starting each leg where it is, and the configurations in between checked for contact
 /// every `resolution` rad; the held object moves with the gripper that holds it, is at
 /// each meet point when it changes hands and at the goal when it is put down, and the
-/// gripper that takes it is at it.
+/// gripper that takes it is at it. A gripper touches the object only from the start of
+/// its arm's last leg before the grasp to the end of its first leg after the release.
 
 #include <Eigen/Geometry>
 #include <functional>

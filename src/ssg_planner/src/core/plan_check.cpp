@@ -199,32 +199,61 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
   knots.erase(std::unique(knots.begin(), knots.end(), [](double a, double b) { return b - a < 1e-9; }),
               knots.end());
 
-  // Contact with the object is the grippers' job, and the two grippers meet at a handoff
-  // (granted again after each grasp and release, which change the object's pairs).
-  auto grant = [&] {
+  // Contact with the object is the grippers' job, but only while they take it, hold it
+  // and let it go: an arm's gripper may touch it from the start of its last leg before
+  // it grasps it (the approach, or the whole way when there is none) until the end of its
+  // first leg after it lets it go (the back off, or the whole way home), and two grippers
+  // each other only while both may touch it (at a handoff). A gripper waiting elsewhere,
+  // on the way to where it approaches from, or on the way home after it backed off
+  // keeps clear of it.
+  std::vector<std::vector<std::pair<double, double>>> touch(n_arms);  // per arm, when
+  for (const GraspEvent& ev : plan.events)
+  {
+    const auto a = static_cast<std::size_t>(ev.arm);
+    if (ev.kind == GraspEvent::GRASP)
+    {
+      double from = ev.time;  // the start of its last leg before the grasp
+      for (std::size_t k : order)
+        if (plan.legs[k].arm == ev.arm && plan.legs[k].start_time < ev.time - 1e-9)
+          from = plan.legs[k].start_time;
+      double until = std::numeric_limits<double>::infinity();  // its release
+      for (const GraspEvent& r : plan.events)
+        if (r.kind == GraspEvent::RELEASE && r.arm == ev.arm && r.time >= ev.time - 1e-9)
+        {
+          until = r.time;
+          break;
+        }
+      touch[a].emplace_back(from, until);
+    }
+    else
+      for (std::size_t k : order)  // its first leg after the release
+        if (plan.legs[k].arm == ev.arm && plan.legs[k].start_time >= ev.time - 1e-9)
+        {
+          touch[a].emplace_back(ev.time, legEnd(plan.legs[k]));
+          break;
+        }
+  }
+  const auto touching = [&](std::size_t a, double t) {
+    return std::any_of(touch[a].begin(), touch[a].end(),
+                       [&](const auto& w) { return w.first - 1e-9 <= t && t <= w.second + 1e-9; });
+  };
+  // The grippers' pairs for the stretch about time t (set again after each grasp and
+  // release, which change the object's pairs).
+  auto grant = [&](double t, int holder) {
     for (std::size_t a = 0; a < n_arms; ++a)
       for (const auto& g : cw.gripperOwners(replay.collisionArm(a)))
       {
-        cw.allow(g, owner);
+        cw.allow(g, owner, static_cast<int>(a) == holder || touching(a, t));
         for (std::size_t b = 0; b < n_arms; ++b)
           if (b != a)
             for (const auto& h : cw.gripperOwners(replay.collisionArm(b)))
               cw.allow(g, h);
       }
   };
-  grant();
   std::vector<std::string> supports;  // what lifting off and putting down touch
   for (const auto& ob : world.graph().obstacles())
     supports.push_back("obstacle/" + ob.id);
   supports.push_back("octree");
-  // The next leg of the same arm after leg k (its purpose), and the one before.
-  auto neighbour = [&](std::size_t k, int step) -> std::string {
-    const auto at = std::find(order.begin(), order.end(), k) - order.begin();
-    for (long i = at + step; i >= 0 && i < static_cast<long>(order.size()); i += step)
-      if (plan.legs[order[static_cast<std::size_t>(i)]].arm == plan.legs[k].arm)
-        return plan.legs[order[static_cast<std::size_t>(i)]].purpose;
-    return "";
-  };
 
   int holder = -1;
   Eigen::Isometry3d held_in_tool = Eigen::Isometry3d::Identity();
@@ -269,7 +298,6 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
                            " m from its goal (t " + fixed(ev.time) + " s)");
       holder = -1;
     }
-    grant();
   };
   for (std::size_t i = 0; i < knots.size(); ++i)
   {
@@ -301,22 +329,13 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
       for (std::size_t j = 0; j < q0.back().size(); ++j)
         step = std::max(step, std::abs(q1.back()[j] - q0.back()[j]));
     }
-    // The moving arm's gripper touches the object only on its straight moves onto and
-    // off it: on the way to a grasp that an approach ends, and on the way home after a
-    // back off, it keeps clear of it. Lifting off and putting down touch the support.
-    std::vector<std::string> forbidden, granted;
+    // The grippers' pairs as they are over [t0, t1]; lifting off and putting down touch
+    // the support.
+    grant(0.5 * (t0 + t1), holder);
+    std::vector<std::string> granted;
     for (std::size_t k : moving)
     {
       const Leg& leg = plan.legs[k];
-      const bool keep_clear = leg.kind == Leg::TRANSIT &&
-                              (((leg.purpose == "pick" || leg.purpose == "receive") && neighbour(k, 1) == "approach") ||
-                               (leg.purpose == "retreat" && neighbour(k, -1) == "back off"));
-      if (keep_clear)
-        for (const auto& g : cw.gripperOwners(replay.collisionArm(static_cast<std::size_t>(leg.arm))))
-        {
-          cw.allow(g, owner, false);
-          forbidden.push_back(g);
-        }
       if (leg.purpose == "lift" || leg.purpose == "place")
         for (const auto& s : supports)
           if (!cw.allowed(owner, s))
@@ -350,8 +369,6 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
         }
       }
     }
-    for (const auto& g : forbidden)
-      cw.allow(g, owner);
     for (const auto& s : granted)
       cw.allow(owner, s, false);
   }
