@@ -1372,8 +1372,8 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
 
   for (std::size_t k = 0; k < n; ++k)
   {
-    const ArmTimeline& own = arms.at(legs[k].arm);
-    double ready = own.legs.empty() ? 0.0 : own.starts.back() + own.legs.back()->trajectory.duration();
+    ArmTimeline& tl = arms.at(legs[k].arm);
+    double ready = tl.legs.empty() ? 0.0 : tl.starts.back() + tl.legs.back()->trajectory.duration();
     double after_all = 0.0;
     for (std::size_t j = 0; j < k; ++j)
     {
@@ -1383,7 +1383,6 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
     }
     start[k] = ready;
     placed[k] = true;
-    ArmTimeline& tl = arms.at(legs[k].arm);
     tl.legs.push_back(&legs[k]);
     tl.starts.push_back(ready);
     if (ready < after_all - 1e-9 && clash(k, after_all))
