@@ -159,9 +159,10 @@ int main(int argc, char** argv)
       double end = 0.0;
       for (const auto& leg : tp.legs)
       {
-        std::printf("  leg %-14s %-8s %-13s %3zu points, %6.2f s, planned in %.3f ms\n",
+        std::printf("  leg %-14s %-8s %-13s %3zu points, %6.2f s from t %6.2f s, planned in %.3f ms\n",
                     world.arms()[leg.arm].id.c_str(), leg.kind == ssg::Leg::TRANSIT ? "transit" : "transfer",
-                    leg.purpose.c_str(), leg.trajectory.q.size(), leg.trajectory.duration(), leg.planning_ms);
+                    leg.purpose.c_str(), leg.trajectory.q.size(), leg.trajectory.duration(), leg.start_time,
+                    leg.planning_ms);
         end = std::max(end, leg.start_time + leg.trajectory.duration());
       }
       std::printf("  times [ms]: sequence %.3f, meet points %.3f, motion %.3f (of which IK %.3f), total %.3f; "
