@@ -96,9 +96,10 @@ struct ManipulationOptions
   /// of the graph's meet-point candidates and the joint solve. For the benchmark.
   int sampled_handoffs = 0;
   /// SSG: legs run at the same time where that is safe. A leg that only moves an arm
-  /// (the receiver to where it approaches from, an arm home after it backed off) starts
-  /// as soon as its arm is free; any other leg when its arm is free and every such leg
-  /// before it has ended (the handoffs and the object's moves keep their order). A leg
+  /// starts as soon as its arm is free (an arm home after it backed off) or just in time
+  /// (the receiver to where it approaches from, to end as the legs it waits for end);
+  /// any other leg when its arm is free and every leg before it that is not such a leg
+  /// has ended (the handoffs and the object's moves keep their order). A leg
   /// that would start before the legs planned before it have ended does so only when a
   /// certified space-time check shows that it touches no arm that moves meanwhile, nor
   /// the object where it is then; else it waits for them. Off by default (one arm moves

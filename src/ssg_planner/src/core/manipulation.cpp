@@ -1374,13 +1374,19 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
   {
     ArmTimeline& tl = arms.at(legs[k].arm);
     double ready = tl.legs.empty() ? 0.0 : tl.starts.back() + tl.legs.back()->trajectory.duration();
-    double after_all = 0.0;
+    double after_all = 0.0, others_done = 0.0;  // the legs before, those that are not free
     for (std::size_t j = 0; j < k; ++j)
     {
       after_all = std::max(after_all, placedEnd(j));
-      if (!free[k] && !free[j])
-        ready = std::max(ready, placedEnd(j));
+      if (!free[j])
+        others_done = std::max(others_done, placedEnd(j));
     }
+    if (!free[k])
+      ready = std::max(ready, others_done);
+    else if (legs[k].purpose == "receive")
+      // Just in time for its approach, which waits for those: no sooner, so that the
+      // receiver is not in the way longer than it needs (and the check spans no more).
+      ready = std::max(ready, others_done - legs[k].trajectory.duration());
     start[k] = ready;
     placed[k] = true;
     tl.legs.push_back(&legs[k]);
