@@ -18,8 +18,9 @@
 //                   SCENE.yaml...
 // --fenced-time-limits: the fenced rows again at each of these time limits per motion
 // (success when planning time is short, as for replanning), each in its own table.
-// --overlap: each scene task again with ManipulationOptions::overlap (ssg-overlap): legs at
-// the same time where the space-time check shows it safe.
+// --overlap: each scene task and each fenced row (at --time-limit) again with
+// ManipulationOptions::overlap (ssg-overlap): legs at the same time where the space-time
+// check shows it safe. (The planar arms' legs cannot overlap: the chains are left out.)
 // --legs: after each scene task, where the SSG planner's time goes (IK, meet points, each
 // leg) and how long the plan takes to run.
 // --voxels RES: each scene with obstacles again with them as the voxels of an octree
@@ -261,9 +262,9 @@ void baselineRows(const ssg::World& world, const ssg::TaskSpec& task, int seeds,
 
 /// Rows of 2..@p max arms made by @p scene (n -> scene text), written to a temporary
 /// directory: SSG and the baseline on each (the discrete baseline with @p discrete, the
-/// sampled one with @p sampled > 0).
+/// sampled one with @p sampled > 0, SSG with overlapped legs with @p overlap).
 void rows(const std::string& family, const std::function<std::string(int)>& scene, int max, int seeds,
-          double time_limit, bool baseline, bool discrete, int sampled, const std::string& robots_dir,
+          double time_limit, bool baseline, bool discrete, int sampled, bool overlap, const std::string& robots_dir,
           std::FILE* csv)
 {
   const auto dir = std::filesystem::temp_directory_path() / "ssg_bench_rows";
@@ -277,6 +278,9 @@ void rows(const std::string& family, const std::function<std::string(int)>& scen
     const ssg::World world = ssg::World::load(file.string(), wo);
     const auto& task = world.scene().tasks.at(0);
     row(world.scene().name, task.name, "ssg", run(world, task, seeds, time_limit, false), csv, n, time_limit);
+    if (overlap)
+      row(world.scene().name, task.name, "ssg-overlap", run(world, task, seeds, time_limit, false, false, 0.0, 0, true),
+          csv, n, time_limit);
     if (baseline)
       baselineRows(world, task, seeds, time_limit, discrete, sampled, csv, n);
   }
@@ -388,15 +392,16 @@ int benchMain(int argc, char** argv)
       }
     }
   }
-  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, sampled, robots_dir, csv);
+  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, sampled, false, robots_dir,
+       csv);
   rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, sampled,
-       robots_dir, csv);
+       overlap, robots_dir, csv);
   for (double t : fenced_time_limits)
   {
     std::printf("\n");
     header(t);
-    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, sampled, robots_dir,
-         csv);
+    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, sampled, false,
+         robots_dir, csv);
   }
   if (!scenes.empty())
   {
