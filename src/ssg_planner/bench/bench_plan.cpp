@@ -103,12 +103,7 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
     st.motion.push_back(tp.t_motion);
     st.ik.push_back(tp.t_ik);
     if (tp.ok() && !tp.legs.empty())
-    {
-      double end = 0.0;
-      for (const auto& leg : tp.legs)
-        end = std::max(end, leg.start_time + leg.trajectory.duration());
-      st.duration.push_back(end);
-    }
+      st.duration.push_back(tp.end());
     if (tp.ok())
     {
       double rest = tp.t_total - tp.t_ik - tp.t_meet_points;

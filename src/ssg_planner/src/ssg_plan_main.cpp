@@ -156,18 +156,14 @@ int main(int argc, char** argv)
       std::printf("  arm sequence: %s\n", seq.empty() ? "(none)" : seq.c_str());
       for (const auto& mp : tp.meet_points)
         std::printf("  meet point: [%.3f %.3f %.3f] m\n", mp.x(), mp.y(), mp.z());
-      double end = 0.0;
       for (const auto& leg : tp.legs)
-      {
         std::printf("  leg %-14s %-8s %-13s %3zu points, %6.2f s from t %6.2f s, planned in %.3f ms\n",
                     world.arms()[leg.arm].id.c_str(), leg.kind == ssg::Leg::TRANSIT ? "transit" : "transfer",
                     leg.purpose.c_str(), leg.trajectory.q.size(), leg.trajectory.duration(), leg.start_time,
                     leg.planning_ms);
-        end = std::max(end, leg.start_time + leg.trajectory.duration());
-      }
       std::printf("  times [ms]: sequence %.3f, meet points %.3f, motion %.3f (of which IK %.3f), total %.3f; "
                   "execution %.2f s\n",
-                  tp.t_sequence, tp.t_meet_points, tp.t_motion, tp.t_ik, tp.t_total, end);
+                  tp.t_sequence, tp.t_meet_points, tp.t_motion, tp.t_ik, tp.t_total, tp.end());
       plans.push_back(std::move(tp));
       goals.push_back(t.goal);
     }

@@ -74,7 +74,7 @@ void expectSoundPlan(const ssg::World& world, const ssg::TaskPlan& tp, const Eig
   {
     double& end = last_end[overlapped ? leg.arm : -1];
     EXPECT_GE(leg.start_time, end - 1e-9) << "legs overlap in time: " << leg.purpose;
-    end = leg.start_time + leg.trajectory.duration();
+    end = leg.end();
   }
 }
 
@@ -1086,17 +1086,6 @@ TEST(Manipulation, SpaceTimeCheckFindsArmsThatMeetOnlyWhenBothMove)
   EXPECT_FALSE(ssg::scheduleTasks(planner, {put, later(M_PI / 6, "puck")}).concurrent[1]);
 }
 
-namespace
-{
-double planEnd(const ssg::TaskPlan& tp)
-{
-  double end = 0.0;
-  for (const auto& leg : tp.legs)
-    end = std::max(end, leg.start_time + leg.trajectory.duration());
-  return end;
-}
-}  // namespace
-
 TEST(Manipulation, OverlappedLegsRunSoonerAndStaySound)
 {
   // With overlap: the legs of the plan of one arm at a time (the same arms, purposes and
@@ -1137,7 +1126,7 @@ TEST(Manipulation, OverlappedLegsRunSoonerAndStaySound)
         EXPECT_LE(b.start_time, a.start_time + 1e-9) << a.purpose;
         for (std::size_t j = 0; j < k; ++j)
           together |= both.legs[j].arm != b.arm &&
-                      both.legs[j].start_time + both.legs[j].trajectory.duration() > b.start_time + 1e-6;
+                      both.legs[j].end() > b.start_time + 1e-6;
       }
       ASSERT_EQ(both.events.size(), one.events.size());
       for (std::size_t e = 0; e < one.events.size(); ++e)
@@ -1147,13 +1136,13 @@ TEST(Manipulation, OverlappedLegsRunSoonerAndStaySound)
         // (at the end of the same leg)
         std::size_t at = one.legs.size();  // the last leg that ends then
         for (std::size_t k = 0; k < one.legs.size(); ++k)
-          if (std::abs(one.legs[k].start_time + one.legs[k].trajectory.duration() - one.events[e].time) < 1e-9)
+          if (std::abs(one.legs[k].end() - one.events[e].time) < 1e-9)
             at = k;
         ASSERT_LT(at, one.legs.size());
-        EXPECT_NEAR(both.events[e].time, both.legs[at].start_time + both.legs[at].trajectory.duration(), 1e-9);
+        EXPECT_NEAR(both.events[e].time, both.legs[at].end(), 1e-9);
       }
       EXPECT_TRUE(together || c.sooner == 0.0);
-      EXPECT_LE(planEnd(both), planEnd(one) - c.sooner);
+      EXPECT_LE(both.end(), one.end() - c.sooner);
     }
   }
 }
@@ -1182,7 +1171,7 @@ TEST(Manipulation, OverlapWaitsWhereArmsWouldMeet)
     ASSERT_NE(receive, tp.legs.end());
     double before = 0.0;  // when the legs before it end
     for (auto l = tp.legs.begin(); l != receive; ++l)
-      before = std::max(before, l->start_time + l->trajectory.duration());
+      before = std::max(before, l->end());
     EXPECT_NEAR(receive->start_time, before, 1e-9);
     receive->start_time = 0.0;  // its arm's first leg: free from the start
     const auto problems = ssg::checkPlan(world, tp, task.goal);
@@ -1218,8 +1207,5 @@ TEST(Manipulation, DisjointPairsRunConcurrentlySharedArmsWait)
   ASSERT_TRUE(gplans[0].ok() && gplans[1].ok());
   const auto gs = ssg::scheduleTasks(gp, gplans);
   EXPECT_FALSE(gs.concurrent[1]);
-  double end = 0.0;
-  for (const auto& leg : gplans[0].legs)
-    end = std::max(end, leg.start_time + leg.trajectory.duration());
-  EXPECT_NEAR(gs.offsets[1], end, 1e-9);
+  EXPECT_NEAR(gs.offsets[1], gplans[0].end(), 1e-9);
 }

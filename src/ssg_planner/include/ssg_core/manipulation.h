@@ -6,6 +6,7 @@
 /// frame [m], angles in rad, times in s.
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
@@ -56,6 +57,7 @@ struct Leg
   double start_time = 0.0;   ///< from the start of the plan [s]
   Trajectory trajectory;     ///< times from the start of the leg
   double planning_ms = 0.0;  ///< time its motion took to plan [ms]
+  double end() const { return start_time + trajectory.duration(); }  ///< [s], on the plan's clock
 };
 
 struct GraspEvent
@@ -78,6 +80,14 @@ struct TaskPlan
   /// [ms]; t_motion includes t_ik (the grasp, lift and place configurations)
   double t_graph = 0, t_sequence = 0, t_meet_points = 0, t_motion = 0, t_ik = 0, t_total = 0;
   bool ok() const { return code == TaskCode::SUCCESS; }
+  /// When the last leg to end ends (legs may overlap) [s]; 0 without legs.
+  double end() const
+  {
+    double e = 0.0;
+    for (const auto& leg : legs)
+      e = std::max(e, leg.end());
+    return e;
+  }
 };
 
 struct ManipulationOptions

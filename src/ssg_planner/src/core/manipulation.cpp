@@ -1085,10 +1085,8 @@ struct ArmTimeline
 
   std::vector<double> at(double t) const
   {
-    std::vector<double> q = start_q;
-    for (std::size_t k = 0; k < legs.size() && starts[k] <= t; ++k)
-      q = legs[k]->trajectory.at(t - starts[k]);
-    return q;
+    const auto k = static_cast<std::size_t>(std::upper_bound(starts.begin(), starts.end(), t) - starts.begin());
+    return k == 0 ? start_q : legs[k - 1]->trajectory.at(t - starts[k - 1]);
   }
   bool movesIn(double t0, double t1) const
   {
@@ -1222,7 +1220,6 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
 {
   std::vector<Leg>& legs = tp.legs;
   const std::size_t n = legs.size();
-  const auto end = [&](std::size_t k) { return legs[k].start_time + legs[k].trajectory.duration(); };
   // The legs that only move an arm: the receiver's to where it approaches from, and an
   // arm's way home after it backed off the object (their grippers kept clear of it).
   std::vector<bool> free(n, false);
@@ -1254,7 +1251,7 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
   {
     std::ptrdiff_t after = -1;
     for (std::size_t k = 0; k < n; ++k)
-      if (std::abs(end(k) - ev.time) < 1e-9)
+      if (std::abs(legs[k].end() - ev.time) < 1e-9)
         after = static_cast<std::ptrdiff_t>(k);
     if (after < 0)
       return;  // (not a plan of one arm at a time: left as it is)
@@ -1403,14 +1400,6 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
 
 namespace
 {
-double planEnd(const TaskPlan& tp)
-{
-  double end = 0.0;
-  for (const auto& leg : tp.legs)
-    end = std::max(end, leg.start_time + leg.trajectory.duration());
-  return end;
-}
-
 /// Arm @p arm's configuration at time @p t of plan @p tp (its home before its first leg).
 bool configurationAt(const TaskPlan& tp, int arm, double t, std::vector<double>& q)
 {
@@ -1478,7 +1467,7 @@ Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>
     double end = 0.0;
     for (std::size_t p : all)
     {
-      end = std::max(end, sc.offsets[p] + planEnd(plans[p]));
+      end = std::max(end, sc.offsets[p] + plans[p].end());
       for (int a : plans[p].sequence)
       {
         ArmTimeline& tl = timelines[{p, a}];
@@ -1571,7 +1560,7 @@ Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>
     {
       double end = 0.0;
       for (std::size_t p : placed)
-        end = std::max(end, sc.offsets[p] + planEnd(plans[p]));
+        end = std::max(end, sc.offsets[p] + plans[p].end());
       sc.offsets[i] = end;
     }
     placed.push_back(i);

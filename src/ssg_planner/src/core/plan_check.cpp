@@ -26,11 +26,6 @@ std::string fixed(double v, int digits = 3)
   return s.str();
 }
 
-double legEnd(const Leg& leg)
-{
-  return leg.start_time + leg.trajectory.duration();
-}
-
 /// The legs' indices by start time (plan order among equal starts).
 std::vector<std::size_t> byStart(const TaskPlan& plan)
 {
@@ -61,8 +56,8 @@ std::vector<GraspEvent> eventsFromLegs(const TaskPlan& plan)
       holder = leg.arm;
     }
     if (leg.kind == Leg::TRANSFER)
-      let_go = legEnd(leg);
-    last_end[leg.arm] = legEnd(leg);
+      let_go = leg.end();
+    last_end[leg.arm] = leg.end();
   }
   if (holder >= 0)
     events.push_back({GraspEvent::RELEASE, holder, let_go});
@@ -182,7 +177,7 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
       if (leg.start_time < free_from[a] - 1e-9)
         problems.push_back(name(k) + ": starts before its arm's leg before it ends");
       at[a] = leg.trajectory.q.back();
-      free_from[a] = legEnd(leg);
+      free_from[a] = leg.end();
     }
   }
 
@@ -229,7 +224,7 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
       for (std::size_t k : order)  // its first leg after the release
         if (plan.legs[k].arm == ev.arm && plan.legs[k].start_time >= ev.time - 1e-9)
         {
-          touch[a].emplace_back(ev.time, legEnd(plan.legs[k]));
+          touch[a].emplace_back(ev.time, plan.legs[k].end());
           break;
         }
   }
@@ -314,7 +309,7 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
     for (std::size_t k = 0; k < plan.legs.size(); ++k)
     {
       const Leg& leg = plan.legs[k];
-      if (leg.start_time > t0 + 1e-9 || legEnd(leg) < t1 - 1e-9)
+      if (leg.start_time > t0 + 1e-9 || leg.end() < t1 - 1e-9)
         continue;
       if (started.insert(k).second && leg.kind == Leg::TRANSFER)
       {
