@@ -734,6 +734,26 @@ TEST(PlanCheck, FindsWhatIsWrongWithAPlan)
     };
     check(sound, "(movo/left to meet point): contact ", task.goal, o);
   }
+  {
+    // The giver's back off cut after its first point, the rest a leg of its own: the
+    // grippers that touched at the handoff still touch where the giver has left the
+    // object and goes on, as a back off too short would leave them.
+    ssg::TaskPlan tp = sound;
+    auto it = std::find_if(tp.legs.begin(), tp.legs.end(), [](const ssg::Leg& l) { return l.purpose == "back off"; });
+    ASSERT_NE(it, tp.legs.end());
+    ASSERT_GT(it->trajectory.t.size(), 3u);
+    ssg::Leg rest = *it;
+    rest.purpose = "on";
+    rest.start_time = it->start_time + it->trajectory.t[1];
+    rest.trajectory.t.erase(rest.trajectory.t.begin());
+    rest.trajectory.q.erase(rest.trajectory.q.begin());
+    for (double& t : rest.trajectory.t)
+      t -= it->trajectory.t[1] - it->trajectory.t[0];
+    it->trajectory.t.resize(2);
+    it->trajectory.q.resize(2);
+    tp.legs.insert(it + 1, rest);
+    check(tp, "(movo/left on): contact movo/left_gripper_finger3_finger_tip_link - movo/right_gripper_", task.goal);
+  }
 }
 
 TEST(PlanCheck, EventsFromLegsAreThePlannersAndAPlanFileReadsBackAsPlanned)

@@ -9,7 +9,8 @@
 /// every `resolution` rad; the held object moves with the gripper that holds it, is at
 /// each meet point when it changes hands and at the goal when it is put down, and the
 /// gripper that takes it is at it. A gripper touches the object only from the start of
-/// its arm's last leg before the grasp to the end of its first leg after the release.
+/// its arm's last leg before the grasp to the end of its first leg after the release, and
+/// another arm's gripper only while both may touch the object (at a handoff).
 
 #include <Eigen/Geometry>
 #include <functional>

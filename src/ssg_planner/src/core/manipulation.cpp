@@ -370,6 +370,15 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     for (const auto& g : cw.gripperOwners(collision_arm_[a]))
       cw.allow(g, owner, on);
   };
+  // Two arms' grippers touch each other only where both may touch the object: from the
+  // start of the receiver's last move onto it (its approach, or its whole way when there
+  // is none) to the end of the giver's first move off it (its back off, or its whole way
+  // home), as checkPlan has it.
+  auto allowHands = [&](std::size_t a, std::size_t b, bool on) {
+    for (const auto& ga : cw.gripperOwners(collision_arm_[a]))
+      for (const auto& gb : cw.gripperOwners(collision_arm_[b]))
+        cw.allow(ga, gb, on);
+  };
   auto addLeg = [&](std::size_t a, Leg::Kind kind, const std::string& purpose, const PlanResult& r,
                     const Eigen::Isometry3d& grasp, bool advance = true) {
     Leg leg;
@@ -583,15 +592,24 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
   // `q` along `away` (world frame, unit), clear of the object, and a straight move
   // between the two that is free with the gripper touching the object. In the world as
   // it is; leaves the gripper allowed to touch the object. False when there is none.
+  // With a `partner` arm at a handoff, its gripper is the object's too: clear of a at
+  // q_off, free to touch it on the way (and left so).
   auto offObject = [&](std::size_t a, const std::vector<double>& q, const Eigen::Vector3d& away,
-                       std::vector<double>& q_off, const std::vector<double>& distances = {0.10, 0.05}) {
+                       std::vector<double>& q_off, const std::vector<double>& distances = {0.10, 0.05},
+                       int partner = -1) {
     allowGripper(a, true);
     if (planar(a))
       return false;  // a planar arm's IK is position only: no straight approach to offer
     const int c = collision_arm_[a];
+    const auto hands = [&](bool on) {
+      if (partner >= 0)
+        allowHands(a, static_cast<std::size_t>(partner), on);
+    };
     allowGripper(a, false);
+    hands(false);
     bool ok = shifted(a, q, away, q_off, distances);
     allowGripper(a, true);
+    hands(true);
     const auto tm = Clock::now();
     ok = ok && ArmPlanner(cw, c).straightFree(q_off, q, opt.motion);
     t_motion += ms(tm, Clock::now());
@@ -604,19 +622,26 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
   // Arm a, which has just let go of the object, goes home: straight off the object along
   // `away` first (20 cm, else 10 or 5: the further, the freer the way home), then home
   // with its gripper clear of it (or, when it cannot back off, home directly, its gripper
-  // free to leave the object it touches).
-  auto goHome = [&](std::size_t a, const Eigen::Vector3d& away, PlanResult& r) {
+  // free to leave the object it touches). After a handoff, the same holds for the
+  // receiver's gripper, `partner` (7 cm as well: see the receiver's approach).
+  auto goHome = [&](std::size_t a, const Eigen::Vector3d& away, PlanResult& r, int partner = -1) {
     std::vector<double> q_off;
-    if (offObject(a, cw.configuration(collision_arm_[a]), away, q_off, {0.20, 0.10, 0.05}) &&
+    const std::vector<double> distances =
+        partner >= 0 ? std::vector<double>{0.20, 0.10, 0.07, 0.05} : std::vector<double>{0.20, 0.10, 0.05};
+    if (offObject(a, cw.configuration(collision_arm_[a]), away, q_off, distances, partner) &&
         move(a, q_off, r, true))
     {
       addLeg(a, Leg::TRANSIT, "back off", r, Eigen::Isometry3d::Identity());
       allowGripper(a, false);
+      if (partner >= 0)
+        allowHands(a, static_cast<std::size_t>(partner), false);
     }
     const bool ok = move(a, home_[a], r);
     if (ok)
       addLeg(a, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
     allowGripper(a, false);
+    if (partner >= 0)
+      allowHands(a, static_cast<std::size_t>(partner), false);
     return ok;
   };
 
@@ -829,6 +854,11 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
                                       ho.candidates, in_plane, &receiver_tool, in_plane ? 0.0 : 1.0);
     if (planar(a) || planar(b))
       ho.position_tolerance = 5e-3;
+    // The receiver's gripper may touch the object and the giver's gripper, or not.
+    const auto receiverTouches = [&](bool on) {
+      allowGripper(b, on);
+      allowHands(a, b, on);
+    };
     // The receiver takes the object with a straight approach, from `pre` (its gripper
     // clear of the object there and on the way to it), when it can; else it goes
     // straight to the handoff, its gripper free to touch the object. With the giver at
@@ -841,7 +871,9 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
         const std::vector<double> qa_now = cw.configuration(ca);
         cw.setConfiguration(ca, sol.giver_q);
         std::vector<double> pre;
-        if (!offObject(b, sol.receiver_q, back(b, sol.receiver_q), pre))
+        // (7 cm as well: the MOVO's fingertips still touch the giver's 6 cm back, and
+        // its wrist folds onto its forearm 8 cm back.)
+        if (!offObject(b, sol.receiver_q, back(b, sol.receiver_q), pre, {0.10, 0.07, 0.05}, static_cast<int>(a)))
           pre.clear();
         cw.setConfiguration(ca, qa_now);
         it = pre_of.emplace(sol.receiver_q, pre).first;
@@ -854,18 +886,19 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     // shorter motions. Until the receiver approaches, its gripper stays clear of the
     // object. (Where the two arms are before the handoff; solveHandoff puts them back there.)
     const std::vector<double> qa_before = cw.configuration(ca), qb_before = cw.configuration(cb);
+    // (The solver lets the grippers touch; each move here keeps them as the plan will.)
     const auto straight = [&](const HandoffSolution& sol) {
-      allowGripper(b, false);
+      receiverTouches(false);
       bool ok = ArmPlanner(cw, ca).straightFree(qa_before, sol.giver_q, opt.motion);
-      allowGripper(b, true);
+      receiverTouches(true);
       if (!ok)
         return false;
       const std::vector<double>& pre = receiverPre(sol);
-      allowGripper(b, pre.empty());
+      receiverTouches(pre.empty());
       cw.setConfiguration(ca, sol.giver_q);
       ok = ArmPlanner(cw, cb).straightFree(qb_before, pre.empty() ? sol.receiver_q : pre, opt.motion);
       cw.setConfiguration(ca, qa_before);
-      allowGripper(b, true);
+      receiverTouches(true);
       return ok;
     };
     const Handoff h = sampled ? sampleHandoff(cw, ca, cb, ho, opt.sampled_handoffs, 10000)
@@ -880,7 +913,8 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     }
     // The giver brings the object and the receiver comes to take it, grippers facing;
     // when the receiver stands in the giver's way, it goes first (prioritised planning).
-    // When the arms cannot get to a handoff, the next one is tried.
+    // When the arms cannot get to a handoff, the next one is tried. The grippers may
+    // touch each other on the moves where the receiver's may touch the object.
     const auto hands = cw.allowGrippers(ca, cb);
     const HandoffSolution* chosen = nullptr;
     std::string failure;
@@ -890,7 +924,7 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     for (const auto& sol : h.solutions)
     {
       const std::vector<double>& pre = receiverPre(sol);
-      allowGripper(b, false);  // (as the giver comes)
+      receiverTouches(false);  // (as the giver comes)
       const bool receiver_first = cw.inCollision(ca, sol.giver_q);
       const bool approach = !pre.empty();
       const std::vector<double>& receive_q = approach ? pre : sol.receiver_q;
@@ -898,7 +932,7 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
       if (opt.centralized)
       {
         // Both arms to the handoff at once, in the composite space.
-        allowGripper(b, !approach);
+        receiverTouches(!approach);
         std::vector<Motion> both{{a, sol.giver_q, {}}, {b, receive_q, {}}};
         if ((moved = moveAll(both, r)))
         {
@@ -919,7 +953,7 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
         const bool giver_now = (step == 0) != receiver_first;
         // The receiver's gripper keeps clear of the object but for its last straight move
         // onto it (without an approach: all of its way, and then while it waits there).
-        allowGripper(b, !approach && (!giver_now || receiver_first));
+        receiverTouches(!approach && (!giver_now || receiver_first));
         if (giver_now && (moved = move(a, sol.giver_q, r, straight_known)))
           addLeg(a, Leg::TRANSFER, "to meet point", r, holding);
         else if (!giver_now && (moved = move(b, receive_q, r, straight_known)))
@@ -931,7 +965,7 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
           code = taskCode(r.code);
         }
       }
-      allowGripper(b, true);
+      receiverTouches(true);
       // The approach (checked with the giver at the handoff, where it is now).
       if (moved && approach)
       {
@@ -968,7 +1002,7 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     tp.events.push_back({GraspEvent::GRASP, static_cast<int>(b), time});
     tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(a), time});
     // The giver goes home, backing off against its approach first.
-    if (!goHome(a, back(a, hs.giver_q), r))
+    if (!goHome(a, back(a, hs.giver_q), r, static_cast<int>(b)))
       return finish(taskCode(r.code), world_.arms()[a].id + " retreat: " + r.message);
     cw.revokeAllowed(hands);
   }

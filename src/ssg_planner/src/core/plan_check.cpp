@@ -238,11 +238,15 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
     for (std::size_t a = 0; a < n_arms; ++a)
       for (const auto& g : cw.gripperOwners(replay.collisionArm(a)))
       {
-        cw.allow(g, owner, static_cast<int>(a) == holder || touching(a, t));
+        const bool a_touches = touching(a, t);
+        cw.allow(g, owner, static_cast<int>(a) == holder || a_touches);
         for (std::size_t b = 0; b < n_arms; ++b)
           if (b != a)
+          {
+            const bool both = a_touches && touching(b, t);
             for (const auto& h : cw.gripperOwners(replay.collisionArm(b)))
-              cw.allow(g, h);
+              cw.allow(g, h, both);
+          }
       }
   };
   std::vector<std::string> supports;  // what lifting off and putting down touch
