@@ -123,6 +123,25 @@ def test_check_plan_passes_a_plan_and_names_what_is_wrong_with_a_broken_one(tmp_
     assert r.returncode == 1 and f"{broken}: tasks[0].legs[1].kind: missing" in r.stderr, r.stderr
 
 
+def test_check_plan_replays_the_tasks_together_on_their_schedule(tmp_path):
+    # The three tables: the cereal goes to table 1 after the pringles, in the world they
+    # leave, and the replay of both on the file's start times is sound. Started at 0,
+    # the cereal's legs would need the MOVO's arms while the pringles' legs have them.
+    scene = TOP / "config" / "scenes" / "movo_three_tables.yaml"
+    plan = tmp_path / "plan.json"
+    r = run(DEVEL / "ssg_plan", "--scene", scene, "--json", plan)
+    assert r.returncode == 0, r.stdout + r.stderr
+    r = run(DEVEL / "ssg_check_plan", "--scene", scene, "--plan", plan)
+    assert r.returncode == 0 and r.stdout.count(": sound (") == 2, r.stdout + r.stderr
+    doc = json.loads(plan.read_text())
+    assert doc["tasks"][1]["start_time"] > 0 and not doc["tasks"][1]["concurrent"]
+    doc["tasks"][1]["start_time"] = 0
+    at_once = tmp_path / "at_once.json"
+    at_once.write_text(json.dumps(doc))
+    r = run(DEVEL / "ssg_check_plan", "--scene", scene, "--plan", at_once)
+    assert r.returncode == 3 and "starts before its arm's leg before it ends" in r.stdout, r.stdout + r.stderr
+
+
 def test_check_plan_checks_arm_motions_alone(tmp_path):
     # A task without an object: its legs are one arm's motions, as a PlanArmMotion answer.
     scene = TOP / "config" / "scenes" / "planar_6arm.yaml"

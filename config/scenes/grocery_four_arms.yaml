@@ -47,7 +47,7 @@ objects:
   - {name: tea_box, shape: box, dimensions: [0.07, 0.06, 0.12], pose: {xyz: [-2.55, 0.2, 0.51]}, mass: 0.1}   # standing up
 tasks:
   - {name: pack_soup, object: soup_can, goal: {xyz: [-0.05, 0.9, 0.75]}}
-  - {name: pack_tea, object: tea_box, goal: {xyz: [-0.12, 0.88, 0.76]}}
+  - {name: pack_tea, object: tea_box, goal: {xyz: [-0.20, 0.88, 0.76]}}   # 15 cm beside the soup can packed first
 disturbances:
   - {t: 8.0, action: move_base, target: movo, pose: {xyz: [-0.3, 0.5, 0.0], rpy: [0, 0, 3.141592653589793]}}
   - t: 12.0

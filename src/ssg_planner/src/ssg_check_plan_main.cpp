@@ -4,6 +4,7 @@
 // and at its goal (ssg_core/plan_check.h).
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "ssg_core/plan_check.h"
 
@@ -27,10 +28,12 @@ int main(int argc, char** argv)
     if (a == "--help" || a == "-h")
     {
       std::cout << kUsage
-                << "Replays each successful task of the plan in a freshly built collision world of the\n"
-                   "scene and prints what is wrong with it (each leg within the joint and velocity\n"
-                   "limits, starting where its arm is, free of contact every 0.005 rad; the object at\n"
-                   "each meet point and put down at its goal, within 1 cm), or that it is sound.\n"
+                << "Replays the successful tasks of the plan together, each from its start_time, in a\n"
+                   "freshly built collision world of the scene (the objects where the scene has them\n"
+                   "until taken, where they were put down after) and prints what is wrong with each\n"
+                   "(each leg within the joint and velocity limits, starting where its arm is, free of\n"
+                   "contact every 0.005 rad; the object at each meet point and put down at its goal,\n"
+                   "within 1 cm), or that it is sound.\n"
                    "Exit code: 0 every task sound, 3 a problem found, 1 a bad scene or plan file,\n"
                    "2 bad arguments.\n";
       return 0;
@@ -54,7 +57,20 @@ int main(int argc, char** argv)
     o.limit_tolerance = 1e-7;
     o.velocity_tolerance = 1e-3;
     int bad = 0;
-    for (const auto& t : ssg::readPlanFile(world, plan))
+    const auto tasks = ssg::readPlanFile(world, plan);
+    std::vector<ssg::TaskPlan> plans;
+    std::vector<Eigen::Isometry3d> goals;
+    std::vector<double> starts;
+    for (const auto& t : tasks)
+      if (t.plan.ok())
+      {
+        plans.push_back(t.plan);
+        goals.push_back(t.goal);
+        starts.push_back(t.start_time);
+      }
+    const auto problems = ssg::checkPlans(world, plans, goals, starts, o);
+    std::size_t checked = 0;
+    for (const auto& t : tasks)
     {
       std::cout << "task " << t.plan.task << " (" << t.plan.object << "): ";
       if (!t.plan.ok())
@@ -62,8 +78,8 @@ int main(int argc, char** argv)
         std::cout << "not checked, " << ssg::taskCodeName(t.plan.code) << "\n";
         continue;
       }
-      const auto problems = ssg::checkPlan(world, t.plan, t.goal, o);
-      if (problems.empty())
+      const auto& found = problems[checked++];
+      if (found.empty())
       {
         std::size_t points = 0;
         for (const auto& leg : t.plan.legs)
@@ -72,8 +88,8 @@ int main(int argc, char** argv)
         continue;
       }
       ++bad;
-      std::cout << problems.size() << (problems.size() == 1 ? " problem" : " problems") << "\n";
-      for (const auto& p : problems)
+      std::cout << found.size() << (found.size() == 1 ? " problem" : " problems") << "\n";
+      for (const auto& p : found)
         std::cout << "  " << p << "\n";
     }
     return bad ? 3 : 0;

@@ -117,7 +117,7 @@ int main(int argc, char** argv)
   {
     ssg::WorldOptions wo;
     wo.robots_dir = robots_dir;
-    const ssg::World world = ssg::World::load(scene, wo);
+    ssg::World world = ssg::World::load(scene, wo);
     // --task: an index into the scene's tasks, or a task's name.
     const auto& tasks = world.scene().tasks;
     int only = -1;
@@ -137,21 +137,24 @@ int main(int argc, char** argv)
       }
     }
     ssg::ManipulationPlanner planner(world);
-    std::vector<ssg::TaskPlan> plans;
+    // The tasks in order, each where the ones before it leave the objects.
+    std::vector<ssg::TaskSpec> todo;
     std::vector<Eigen::Isometry3d> goals;
+    for (std::size_t i = 0; i < tasks.size(); ++i)
+      if (only < 0 || static_cast<int>(i) == only)
+      {
+        todo.push_back(tasks[i]);
+        goals.push_back(tasks[i].goal);
+      }
+    const std::vector<ssg::TaskPlan> plans = ssg::planTasks(world, planner, todo, opt);
     bool all_ok = true;
-    for (std::size_t i = 0; i < world.scene().tasks.size(); ++i)
+    for (const ssg::TaskPlan& tp : plans)
     {
-      if (only >= 0 && static_cast<int>(i) != only)
-        continue;
-      const auto& t = world.scene().tasks[i];
-      ssg::TaskPlan tp = planner.plan(t.object, t.goal, opt);
-      tp.task = t.name;
       all_ok &= tp.ok();
       std::string seq;
       for (int a : tp.sequence)
         seq += (seq.empty() ? "" : " -> ") + world.arms()[a].id;
-      std::printf("task %s (%s): %s: %s\n", t.name.c_str(), t.object.c_str(), ssg::taskCodeName(tp.code),
+      std::printf("task %s (%s): %s: %s\n", tp.task.c_str(), tp.object.c_str(), ssg::taskCodeName(tp.code),
                   tp.message.c_str());
       std::printf("  arm sequence: %s\n", seq.empty() ? "(none)" : seq.c_str());
       for (const auto& mp : tp.meet_points)
@@ -164,8 +167,6 @@ int main(int argc, char** argv)
       std::printf("  times [ms]: sequence %.3f, meet points %.3f, motion %.3f (of which IK %.3f), total %.3f; "
                   "execution %.2f s\n",
                   tp.t_sequence, tp.t_meet_points, tp.t_motion, tp.t_ik, tp.t_total, tp.end());
-      plans.push_back(std::move(tp));
-      goals.push_back(t.goal);
     }
     const ssg::Schedule schedule = ssg::scheduleTasks(planner, plans);
     if (plans.size() > 1)

@@ -839,6 +839,10 @@ TEST(PlanCheck, ABadPlanFileNamesTheKey)
             std::string::npos);
   EXPECT_NE(error("\"SUCCESS\"", "\"WIN\"").find("tasks[0].result: not a result code: 'WIN'"), std::string::npos);
   EXPECT_NE(error("\"object\": \"puck\", ", "").find("tasks[0].object: missing"), std::string::npos);
+  EXPECT_NE(error("\"name\": \"t\", ", "\"name\": \"t\", \"start_time\": -1, ").find("tasks[0].start_time: expected a time >= 0"),
+            std::string::npos);
+  // Replayed together, a start time and a goal for each plan.
+  EXPECT_THROW(ssg::checkPlans(world, {ssg::TaskPlan()}, {}, {0.0}), std::invalid_argument);
 }
 
 TEST(Manipulation, MovoHoldsADeepBoxInFrontOfItsPalms)
@@ -1004,6 +1008,7 @@ TEST(Manipulation, SpaceTimeCheckFindsArmsThatMeetOnlyWhenBothMove)
     ssg::TaskPlan tp;
     tp.code = ssg::TaskCode::SUCCESS;
     tp.object = arm == 1 ? "puck" : "puck2";  // each task its own
+    tp.object_start = tp.object_end = world.objectPose(tp.object);  // (left where it lies)
     tp.sequence = {static_cast<int>(arm)};
     ssg::Leg leg;
     leg.arm = static_cast<int>(arm);
@@ -1095,10 +1100,12 @@ TEST(Manipulation, SpaceTimeCheckFindsArmsThatMeetOnlyWhenBothMove)
   back.legs[0].start_time = put.legs[0].trajectory.duration();
   put.legs.push_back(back.legs[0]);
   put.events = {{ssg::GraspEvent::GRASP, 1, 0.0}, {ssg::GraspEvent::RELEASE, 1, back.legs[0].start_time}};
+  put.object_end = cw.toolPose(c2, {-M_PI / 3});
   auto later = [&](double to, const std::string& object) {
     ssg::TaskPlan tp = swing(2, to);
     tp.legs[0].start_time = 10.0;
     tp.object = object;
+    tp.object_start = tp.object_end = world.objectPose(object);
     return tp;
   };
   EXPECT_FALSE(ssg::scheduleTasks(planner, {put, later(M_PI / 2, "puck2")}).concurrent[1]);
@@ -1203,20 +1210,23 @@ TEST(Manipulation, OverlapWaitsWhereArmsWouldMeet)
 
 TEST(Manipulation, DisjointPairsRunConcurrentlySharedArmsWait)
 {
-  const ssg::World world = load("planar_parallel");
+  ssg::World world = load("planar_parallel");
   ssg::ManipulationPlanner planner(world);
-  std::vector<ssg::TaskPlan> plans;
-  for (const auto& t : world.scene().tasks)
+  const std::vector<ssg::TaskPlan> plans = ssg::planTasks(world, planner, world.scene().tasks, {});
+  std::vector<Eigen::Isometry3d> goals;
+  for (std::size_t i = 0; i < plans.size(); ++i)
   {
-    plans.push_back(planner.plan(t.object, t.goal, ssg::ManipulationOptions{}));
-    ASSERT_TRUE(plans.back().ok()) << plans.back().message;
-    expectSoundPlan(world, plans.back(), t.goal);
+    ASSERT_TRUE(plans[i].ok()) << plans[i].message;
+    goals.push_back(world.scene().tasks[i].goal);
   }
   EXPECT_EQ(ids(world, plans[0].sequence), (std::vector<std::string>{"r1/arm", "r2/arm"}));
   EXPECT_EQ(ids(world, plans[1].sequence), (std::vector<std::string>{"r3/arm", "r4/arm"}));
   const auto sc = ssg::scheduleTasks(planner, plans);
   EXPECT_DOUBLE_EQ(sc.offsets[1], 0.0);
   EXPECT_TRUE(sc.concurrent[1]);
+  // Replayed together, at the same time.
+  for (const auto& problems : ssg::checkPlans(world, plans, goals, sc.offsets))
+    EXPECT_TRUE(problems.empty()) << problems.front();
 
   // The grocery's two tasks need the same arms: the second waits for the first.
   const ssg::World grocery = load("grocery_four_arms");
@@ -1228,4 +1238,51 @@ TEST(Manipulation, DisjointPairsRunConcurrentlySharedArmsWait)
   const auto gs = ssg::scheduleTasks(gp, gplans);
   EXPECT_FALSE(gs.concurrent[1]);
   EXPECT_NEAR(gs.offsets[1], gplans[0].end(), 1e-9);
+}
+
+TEST(Manipulation, TasksInTurnPlanAroundWhatTheTasksBeforePutDown)
+{
+  // The three-table scene: the pringles go to table 1, then the cereal, 10 cm beside it.
+  // Planned each from the scene as it was, the cereal's place runs into the pringles
+  // where they now stand; planned in turn, around them. The replay of the two together,
+  // on the schedule, tells them apart.
+  ssg::World world = load("movo_three_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto& tasks = world.scene().tasks;
+  ASSERT_EQ(tasks.size(), 2u);
+  ASSERT_EQ(tasks[0].object, "pringles");
+  const Eigen::Isometry3d pringles_at = world.objectPose("pringles");
+  const std::vector<Eigen::Isometry3d> goals{tasks[0].goal, tasks[1].goal};
+  std::vector<ssg::TaskPlan> apart;
+  for (const auto& t : tasks)
+    apart.push_back(planner.plan(t.object, t.goal, {}));
+  ASSERT_TRUE(apart[0].ok() && apart[1].ok());
+  const auto sa = ssg::scheduleTasks(planner, apart);
+  EXPECT_FALSE(sa.concurrent[1]);  // the MOVO's two arms both
+  const auto found = ssg::checkPlans(world, apart, goals, sa.offsets);
+  EXPECT_TRUE(found[0].empty()) << found[0].front();
+  EXPECT_TRUE(says(found[1], "object/pringles")) << (found[1].empty() ? "sound" : found[1].front());
+  // Alone, each is sound: only the replay together sees the pringles put down.
+  EXPECT_TRUE(ssg::checkPlan(world, apart[1], goals[1]).empty());
+
+  const std::vector<ssg::TaskPlan> in_turn = ssg::planTasks(world, planner, tasks, {});
+  ASSERT_TRUE(in_turn[0].ok() && in_turn[1].ok()) << in_turn[1].message;
+  EXPECT_EQ(in_turn[1].task, tasks[1].name);
+  EXPECT_LT((in_turn[0].object_end.translation() - goals[0].translation()).norm(), 0.01);
+  EXPECT_TRUE(in_turn[1].object_start.isApprox(world.objectPose("cereal")));
+  EXPECT_TRUE(world.objectPose("pringles").isApprox(pringles_at));  // the World as it was
+  const auto st = ssg::scheduleTasks(planner, in_turn);
+  for (const auto& problems : ssg::checkPlans(world, in_turn, goals, st.offsets))
+    EXPECT_TRUE(problems.empty()) << problems.front();
+  // The grocery: the tea box packed beside the soup can.
+  ssg::World grocery = load("grocery_four_arms");
+  ssg::ManipulationPlanner gp(grocery);
+  const auto packed = ssg::planTasks(grocery, gp, grocery.scene().tasks, {});
+  ASSERT_TRUE(packed[0].ok() && packed[1].ok()) << packed[1].message;
+  const auto gs = ssg::scheduleTasks(gp, packed);
+  for (const auto& problems : ssg::checkPlans(grocery, packed, {grocery.scene().tasks[0].goal,
+                                                                grocery.scene().tasks[1].goal}, gs.offsets))
+    EXPECT_TRUE(problems.empty()) << problems.front();
+  // A planner of another World plans none of these.
+  EXPECT_THROW(ssg::planTasks(grocery, planner, grocery.scene().tasks, {}), std::invalid_argument);
 }

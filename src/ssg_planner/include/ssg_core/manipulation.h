@@ -77,6 +77,9 @@ struct TaskPlan
   std::vector<Eigen::Vector3d> meet_points;    ///< held object's centre at each handoff [m]
   std::vector<Leg> legs;
   std::vector<GraspEvent> events;
+  /// Where the plan finds its object, and where it leaves it (put down; where it found
+  /// it when the plan failed) [world frame].
+  Eigen::Isometry3d object_start = Eigen::Isometry3d::Identity(), object_end = Eigen::Isometry3d::Identity();
   /// [ms]; t_motion includes t_ik (the grasp, lift and place configurations)
   double t_graph = 0, t_sequence = 0, t_meet_points = 0, t_motion = 0, t_ik = 0, t_total = 0;
   bool ok() const { return code == TaskCode::SUCCESS; }
@@ -176,9 +179,8 @@ private:
   TaskPlan planAlong(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options,
                      const SequenceExclusions& without, SequenceExclusions& blocked);
   /// ManipulationOptions::overlap on a plan planned one arm at a time: moves its legs'
-  /// start times and its events earlier (see there). @p start_pose: the object's at the
-  /// start of the plan.
-  void overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& start_pose);
+  /// start times and its events earlier (see there).
+  void overlapLegs(TaskPlan& tp);
   void build();
   /// Where scene robot @p r's base is, by the graph (a mobile base may have moved).
   Eigen::Isometry3d basePose(std::size_t r) const;
@@ -200,6 +202,13 @@ private:
   MotionPlanner motion_;
 };
 
+/// Plans @p tasks in order, each in the world the plans before it leave: the objects that
+/// they moved where they put them down (as World::apply of MOVE_OBJECT would), the arms
+/// home. The World's objects are put back where they were afterwards. @p planner must
+/// plan @p world (else std::invalid_argument). Each plan's task is the task's name.
+std::vector<TaskPlan> planTasks(World& world, ManipulationPlanner& planner, const std::vector<TaskSpec>& tasks,
+                                const ManipulationOptions& options);
+
 /// When several tasks run: the start of each task's plan [s] on one clock.
 struct Schedule
 {
@@ -207,10 +216,12 @@ struct Schedule
   std::vector<bool> concurrent;  ///< per plan: runs at the same time as an earlier one
 };
 
-/// Schedules task plans (thesis Fig. 3.5, Scheme 2): a plan whose robots and object
-/// share none with the plans already placed runs from time 0 when a certified
-/// space-time check shows that its arms (and held object) never touch theirs, nor the
-/// objects put down; else it starts when they have all ended. The check (the one
+/// Schedules task plans (thesis Fig. 3.5, Scheme 2), as planTasks plans them: a plan
+/// whose robots and object share none with the plans already placed runs from time 0
+/// when a certified space-time check shows that its arms (and held object) never touch
+/// theirs, nor their objects where they are then (where they were found, until taken;
+/// where they were put down, after), nor theirs its object; else it starts when they
+/// have all ended. The check (the one
 /// ManipulationOptions::overlap uses; see manipulation.cpp) takes spans of at most @p dt
 /// [s], halved where the parts' distance and how far they may move need it. Failed
 /// plans are skipped (offset 0, not concurrent).

@@ -39,6 +39,17 @@ struct PlanCheckOptions
 std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, const Eigen::Isometry3d& goal,
                                    const PlanCheckOptions& options = PlanCheckOptions());
 
+/// Several plans replayed together on one clock, plan i from @p starts [i] [s] on (as
+/// scheduleTasks or a plan file's "start_time" has them), each carrying its object to
+/// @p goals [i]: every arm of every plan where its plan has it, each object where the
+/// scene has it until it is taken, then in its gripper, then where it was put down (a
+/// later plan's arms must keep clear of it there). What is wrong with each plan, as
+/// checkPlan says it (checkPlan is this with one plan from 0).
+std::vector<std::vector<std::string>> checkPlans(const World& world, const std::vector<TaskPlan>& plans,
+                                                 const std::vector<Eigen::Isometry3d>& goals,
+                                                 const std::vector<double>& starts,
+                                                 const PlanCheckOptions& options = PlanCheckOptions());
+
 /// The grasp and release events of a plan that does not carry them (read from a plan
 /// file or a message): an arm takes the object when its leg before its first transfer
 /// leg ends (its approach; else when that transfer leg starts), and the arm that held it
@@ -51,6 +62,7 @@ struct PlanFileTask
 {
   TaskPlan plan;
   Eigen::Isometry3d goal = Eigen::Isometry3d::Identity();
+  double start_time = 0.0;  ///< when the task starts, on the plan's clock [s] ("start_time"; 0 when absent)
 };
 
 /// The tasks of a plan file in the JSON of `ssg_plan --json` (the README gives its

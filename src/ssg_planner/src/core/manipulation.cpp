@@ -8,6 +8,7 @@
 #include <set>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace ssg
 {
@@ -279,6 +280,7 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
   if (!goal.matrix().allFinite())
     return finish(TaskCode::INVALID_INPUT, "the goal pose is not finite");
   const Eigen::Isometry3d start_pose = world_.objectPose(object);
+  tp.object_start = tp.object_end = start_pose;
   {
     // The object at its goal, a little smaller (it may rest on a table), must be clear of
     // everything that stays where it is (the arms move).
@@ -1090,16 +1092,17 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     addLeg(last, Leg::TRANSFER, "place", r, holding);
     allowSupports(sup, false);
   }
-  cw.detach(cl, true);
+  const Eigen::Isometry3d put_down = cw.detach(cl, true);
   tp.events.push_back({GraspEvent::RELEASE, static_cast<int>(last), time});
   // Home, backing off against its approach first (the grasp is from the side).
   if (!goHome(last, back(last, cw.configuration(cl)), r))
     return finish(taskCode(r.code), world_.arms()[last].id + " retreat: " + r.message);
 
+  tp.object_end = put_down;
   if (opt.overlap && !opt.centralized)
   {
     const auto tm = Clock::now();
-    overlapLegs(tp, start_pose);
+    overlapLegs(tp);
     t_motion += ms(tm, Clock::now());
   }
   return finish(TaskCode::SUCCESS, std::to_string(tp.sequence.size()) + " arms, " +
@@ -1250,7 +1253,7 @@ bool clearOver(CollisionWorld& cw, const std::vector<Mover>& mine, const std::ve
 }
 }  // namespace
 
-void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& start_pose)
+void ManipulationPlanner::overlapLegs(TaskPlan& tp)
 {
   std::vector<Leg>& legs = tp.legs;
   const std::size_t n = legs.size();
@@ -1301,18 +1304,8 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
   CollisionWorld& cw = *collision_;
   reset();
   const BodySpec* body = world_.scene().object(tp.object);
-  // Where the object rests after the last release: where its last holder let it go.
-  Eigen::Isometry3d put_down = start_pose;
-  if (!events.empty() && events.back().kind == GraspEvent::RELEASE)
-  {
-    const Event& last = events.back();
-    Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
-    for (const auto& e : events)
-      if (e.kind == GraspEvent::GRASP && e.arm == last.arm)
-        grasp = e.grasp;
-    const int c = collision_arm_[static_cast<std::size_t>(last.arm)];
-    put_down = cw.toolPose(c, legs[last.after].trajectory.q.back()) * grasp;
-  }
+  const Eigen::Isometry3d& start_pose = tp.object_start;
+  const Eigen::Isometry3d& put_down = tp.object_end;  // where the object rests after the last release
 
   std::map<int, ArmTimeline> arms;  // World arm -> its legs placed so far
   for (const auto& leg : legs)
@@ -1434,20 +1427,6 @@ void ManipulationPlanner::overlapLegs(TaskPlan& tp, const Eigen::Isometry3d& sta
 
 namespace
 {
-/// Arm @p arm's configuration at time @p t of plan @p tp (its home before its first leg).
-bool configurationAt(const TaskPlan& tp, int arm, double t, std::vector<double>& q)
-{
-  bool any = false;
-  for (const auto& leg : tp.legs)
-  {
-    if (leg.arm != arm || leg.start_time > t)
-      continue;
-    any = true;
-    q = leg.trajectory.at(t - leg.start_time);
-  }
-  return any;
-}
-
 /// The arm holding plan @p tp's object at time @p t and its grasp, or -1.
 int holderAt(const TaskPlan& tp, double t, Eigen::Isometry3d& grasp)
 {
@@ -1462,6 +1441,42 @@ int holderAt(const TaskPlan& tp, double t, Eigen::Isometry3d& grasp)
 }
 }  // namespace
 
+std::vector<TaskPlan> planTasks(World& world, ManipulationPlanner& planner, const std::vector<TaskSpec>& tasks,
+                                const ManipulationOptions& options)
+{
+  if (&planner.world() != &world)
+    throw std::invalid_argument("planTasks: the planner plans another World");
+  std::map<std::string, Eigen::Isometry3d> found;  // where the World had the objects moved
+  std::vector<TaskPlan> plans;
+  for (const TaskSpec& t : tasks)
+  {
+    TaskPlan tp = planner.plan(t.object, t.goal, options);
+    tp.task = t.name;
+    if (tp.ok())
+    {
+      found.emplace(t.object, world.objectPose(t.object));  // (the first time only)
+      DisturbanceSpec put;
+      put.action = DisturbanceSpec::MOVE_OBJECT;
+      put.target = t.object;
+      put.pose = tp.object_end;
+      world.apply(put);
+      planner.update();
+    }
+    plans.push_back(std::move(tp));
+  }
+  for (const auto& [object, pose] : found)
+  {
+    DisturbanceSpec back;
+    back.action = DisturbanceSpec::MOVE_OBJECT;
+    back.target = object;
+    back.pose = pose;
+    world.apply(back);
+  }
+  if (!found.empty())
+    planner.update();
+  return plans;
+}
+
 Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>& plans, double dt)
 {
   Schedule sc;
@@ -1471,28 +1486,23 @@ Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>
   const World& world = planner.world();
   std::vector<std::size_t> placed;
   auto arms_of = [&](const TaskPlan& tp) { return std::set<int>(tp.sequence.begin(), tp.sequence.end()); };
-  // Where each plan's object ends: from its last release on, at the pose its last holder
-  // let it go (plan time; infinity for a plan that never puts it down).
+  // When each plan's object comes to rest at object_end: its last release (plan time;
+  // infinity for a plan that never puts it down).
   std::vector<double> placed_at(plans.size(), std::numeric_limits<double>::infinity());
-  std::vector<Eigen::Isometry3d> placed_pose(plans.size(), Eigen::Isometry3d::Identity());
   for (std::size_t p = 0; p < plans.size(); ++p)
     for (const auto& ev : plans[p].events)
     {
       // A release after which nobody holds it (at a handoff, the receiver does).
-      Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity(), after;
-      std::vector<double> q;
-      if (ev.kind == GraspEvent::RELEASE && holderAt(plans[p], ev.time, after) < 0 &&
-          holderAt(plans[p], ev.time - 1e-9, grasp) == ev.arm && configurationAt(plans[p], ev.arm, ev.time, q))
-      {
+      Eigen::Isometry3d after;
+      if (ev.kind == GraspEvent::RELEASE && holderAt(plans[p], ev.time, after) < 0)
         placed_at[p] = ev.time;
-        placed_pose[p] = cw.toolPose(planner.collisionArm(static_cast<std::size_t>(ev.arm)), q) * grasp;
-      }
     }
   // A certified space-time check (clearOver) of plan i against the plans `others`:
   // every arm where its plan has it (the others at home), each held object in its
-  // gripper, each object put down by then where it was put, span by span between the
-  // plans' grasps and releases, in spans of at most dt first. Contacts within a plan were
-  // checked by its planning.
+  // gripper, each other object where it is then (where its plan found it, until taken;
+  // where it was put down, after), span by span between the plans' grasps and
+  // releases, in spans of at most dt first. Contacts within a plan were checked by its
+  // planning.
   auto clash = [&](std::size_t i, const std::vector<std::size_t>& others) {
     std::vector<std::size_t> all(others);
     all.push_back(i);
@@ -1537,17 +1547,19 @@ Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>
           cw.detach(tl.collision_arm, false);
       std::vector<Mover> mine, theirs;
       const auto placed = [&](std::size_t p) { return t - sc.offsets[p] + 1e-9 >= placed_at[p]; };
+      std::vector<bool> held(plans.size(), false);
       for (std::size_t p : all)
       {
         const double local = t - sc.offsets[p];
         const BodySpec* body = world.scene().object(plans[p].object);
-        cw.removeObject(plans[p].object);  // not where the scene had it, or planned around there
+        cw.removeObject(plans[p].object);
         Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
         const int h = local >= 0.0 ? holderAt(plans[p], local + 1e-9, grasp) : -1;
-        if (h >= 0)
+        held[p] = h >= 0;
+        if (held[p])
           cw.attach(planner.collisionArm(static_cast<std::size_t>(h)), plans[p].object, body->shape, grasp);
-        else if (placed(p))
-          cw.addObject({plans[p].object, body->shape, placed_pose[p]});
+        else
+          cw.addObject({plans[p].object, body->shape, placed(p) ? plans[p].object_end : plans[p].object_start});
       }
       for (std::size_t p : all)
         for (int a : plans[p].sequence)
@@ -1557,10 +1569,10 @@ Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>
         }
       std::vector<std::pair<const Mover*, std::string>> loose;
       for (std::size_t p : others)
-        if (placed(p))
+        if (!held[p])
           for (const Mover& m : mine)
             loose.emplace_back(&m, plans[p].object);
-      if (placed(i))
+      if (!held[i])
         for (const Mover& m : theirs)
           loose.emplace_back(&m, plans[i].object);
       if (!clearOver(cw, mine, theirs, loose, t, cuts[s + 1], dt))

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <set>
@@ -66,21 +67,37 @@ std::vector<GraspEvent> eventsFromLegs(const TaskPlan& plan)
   return events;
 }
 
-std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, const Eigen::Isometry3d& goal,
-                                   const PlanCheckOptions& o)
+std::vector<std::vector<std::string>> checkPlans(const World& world, const std::vector<TaskPlan>& plans,
+                                                 const std::vector<Eigen::Isometry3d>& goals,
+                                                 const std::vector<double>& starts, const PlanCheckOptions& o)
 {
-  std::vector<std::string> problems;
-  const BodySpec* body = world.scene().object(plan.object);
-  if (!body && !plan.object.empty())
-    return {"the scene has no object '" + plan.object + "'"};
-  ManipulationPlanner replay(world, 0.0);  // freshly built: arms home, true shapes
+  const std::size_t n_plans = plans.size();
+  if (goals.size() != n_plans || starts.size() != n_plans)
+    throw std::invalid_argument("checkPlans: one goal and one start time per plan");
+  std::vector<std::vector<std::string>> problems(n_plans);
+  std::vector<const BodySpec*> body(n_plans);
+  std::vector<std::string> owner(n_plans);
+  for (std::size_t i = 0; i < n_plans; ++i)
+  {
+    body[i] = world.scene().object(plans[i].object);
+    owner[i] = "object/" + plans[i].object;
+    if (!body[i] && !plans[i].object.empty())
+      problems[i].push_back("the scene has no object '" + plans[i].object + "'");
+    if (!std::isfinite(starts[i]))
+      problems[i].push_back("its start time is not finite");
+  }
+  const auto anyProblem = [&] {
+    return std::any_of(problems.begin(), problems.end(), [](const auto& p) { return !p.empty(); });
+  };
+  if (anyProblem())
+    return problems;
+  ManipulationPlanner replay(world, 0.0);  // freshly built: arms home, objects where the scene has them, true shapes
   CollisionWorld& cw = replay.collisionWorld();
   if (o.prepare)
     o.prepare(cw);
   const std::size_t n_arms = world.arms().size();
-  const std::string owner = "object/" + plan.object;
-  auto name = [&](std::size_t k) {
-    const Leg& leg = plan.legs[k];
+  auto name = [&](std::size_t i, std::size_t k) {
+    const Leg& leg = plans[i].legs[k];
     const std::string arm = leg.arm >= 0 && static_cast<std::size_t>(leg.arm) < n_arms
                                 ? world.arms()[static_cast<std::size_t>(leg.arm)].id
                                 : "arm " + std::to_string(leg.arm);
@@ -89,95 +106,126 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
 
   // Each leg alone: its arm, its points, the limits.
   bool whole = true;  // every leg can be replayed
-  for (std::size_t k = 0; k < plan.legs.size(); ++k)
+  for (std::size_t i = 0; i < n_plans; ++i)
   {
-    const Leg& leg = plan.legs[k];
-    if (leg.arm < 0 || static_cast<std::size_t>(leg.arm) >= n_arms)
+    const TaskPlan& plan = plans[i];
+    for (std::size_t k = 0; k < plan.legs.size(); ++k)
     {
-      problems.push_back(name(k) + ": no such arm");
-      whole = false;
-      continue;
-    }
-    const ArmModel& model = cw.armModel(replay.collisionArm(static_cast<std::size_t>(leg.arm)));
-    const Trajectory& tr = leg.trajectory;
-    bool sized = !tr.q.empty() && tr.q.size() == tr.t.size();
-    for (const auto& q : tr.q)
-      sized = sized && q.size() == model.dof();
-    if (!sized)
-    {
-      problems.push_back(name(k) + ": no points, or points of the wrong size (" + std::to_string(model.dof()) +
-                         " joints)");
-      whole = false;
-      continue;
-    }
-    if (std::abs(tr.t.front()) > 1e-9)
-      problems.push_back(name(k) + ": its first point is not at its start");
-    for (std::size_t p = 0; p < tr.q.size(); ++p)
-    {
-      const double t = leg.start_time + tr.t[p];
-      bool finite = std::isfinite(tr.t[p]) && std::isfinite(leg.start_time);
-      for (double v : tr.q[p])
-        finite = finite && std::isfinite(v);
-      if (!finite)
+      const Leg& leg = plan.legs[k];
+      if (leg.arm < 0 || static_cast<std::size_t>(leg.arm) >= n_arms)
       {
-        problems.push_back(name(k) + ": point " + std::to_string(p) + " is not finite");
+        problems[i].push_back(name(i, k) + ": no such arm");
         whole = false;
-        break;
-      }
-      if (!model.withinLimits(tr.q[p], o.limit_tolerance))
-      {
-        problems.push_back(name(k) + ": point " + std::to_string(p) + " (t " + fixed(t) + " s) is outside the limits");
-        break;
-      }
-      if (p == 0)
         continue;
-      const double dt = tr.t[p] - tr.t[p - 1];
-      if (!(dt > 0.0))
+      }
+      const ArmModel& model = cw.armModel(replay.collisionArm(static_cast<std::size_t>(leg.arm)));
+      const Trajectory& tr = leg.trajectory;
+      bool sized = !tr.q.empty() && tr.q.size() == tr.t.size();
+      for (const auto& q : tr.q)
+        sized = sized && q.size() == model.dof();
+      if (!sized)
       {
-        problems.push_back(name(k) + ": its times do not rise at point " + std::to_string(p));
+        problems[i].push_back(name(i, k) + ": no points, or points of the wrong size (" +
+                              std::to_string(model.dof()) + " joints)");
         whole = false;
-        break;
+        continue;
       }
-      bool slow = true;
-      for (std::size_t j = 0; j < model.dof() && slow; ++j)
-        slow = std::abs(tr.q[p][j] - tr.q[p - 1][j]) / dt <= model.limits()[j].velocity * (1 + o.velocity_tolerance);
-      if (!slow)
+      if (std::abs(tr.t.front()) > 1e-9)
+        problems[i].push_back(name(i, k) + ": its first point is not at its start");
+      for (std::size_t p = 0; p < tr.q.size(); ++p)
       {
-        problems.push_back(name(k) + ": a joint is faster than its velocity limit before point " +
-                           std::to_string(p) + " (t " + fixed(t) + " s)");
-        break;
+        const double t = leg.start_time + tr.t[p];
+        bool finite = std::isfinite(tr.t[p]) && std::isfinite(leg.start_time);
+        for (double v : tr.q[p])
+          finite = finite && std::isfinite(v);
+        if (!finite)
+        {
+          problems[i].push_back(name(i, k) + ": point " + std::to_string(p) + " is not finite");
+          whole = false;
+          break;
+        }
+        if (!model.withinLimits(tr.q[p], o.limit_tolerance))
+        {
+          problems[i].push_back(name(i, k) + ": point " + std::to_string(p) + " (t " + fixed(t) +
+                                " s) is outside the limits");
+          break;
+        }
+        if (p == 0)
+          continue;
+        const double dt = tr.t[p] - tr.t[p - 1];
+        if (!(dt > 0.0))
+        {
+          problems[i].push_back(name(i, k) + ": its times do not rise at point " + std::to_string(p));
+          whole = false;
+          break;
+        }
+        bool slow = true;
+        for (std::size_t j = 0; j < model.dof() && slow; ++j)
+          slow = std::abs(tr.q[p][j] - tr.q[p - 1][j]) / dt <= model.limits()[j].velocity * (1 + o.velocity_tolerance);
+        if (!slow)
+        {
+          problems[i].push_back(name(i, k) + ": a joint is faster than its velocity limit before point " +
+                                std::to_string(p) + " (t " + fixed(t) + " s)");
+          break;
+        }
       }
     }
+    for (std::size_t k = 0; k < plan.legs.size() && !body[i]; ++k)
+      if (plan.legs[k].kind == Leg::TRANSFER)
+      {
+        problems[i].push_back(name(i, k) + ": a transfer leg in a plan without an object");
+        whole = false;
+      }
   }
-  for (std::size_t k = 0; k < plan.legs.size() && !body; ++k)
-    if (plan.legs[k].kind == Leg::TRANSFER)
-    {
-      problems.push_back(name(k) + ": a transfer leg in a plan without an object");
-      whole = false;
-    }
   if (!whole)
     return problems;
 
+  // The legs of all plans on one clock (times below are on it): plan i's from starts[i].
+  struct Ref
+  {
+    std::size_t plan, leg;
+    double start, end;
+  };
+  std::vector<Ref> legs;
+  for (std::size_t i = 0; i < n_plans; ++i)
+    for (std::size_t k : byStart(plans[i]))
+      legs.push_back({i, k, starts[i] + plans[i].legs[k].start_time, starts[i] + plans[i].legs[k].end()});
+  std::stable_sort(legs.begin(), legs.end(), [](const Ref& a, const Ref& b) { return a.start < b.start; });
+  const auto legOf = [&](const Ref& r) -> const Leg& { return plans[r.plan].legs[r.leg]; };
+  struct Event
+  {
+    std::size_t plan;
+    GraspEvent ev;  // its time on the one clock
+  };
+  std::vector<Event> events;
+  for (std::size_t i = 0; i < n_plans; ++i)
+    for (GraspEvent ev : plans[i].events)
+    {
+      ev.time += starts[i];
+      events.push_back({i, ev});
+    }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.ev.time < b.ev.time; });
+
   // Each arm starts each leg where it is, and moves in one leg at a time.
-  const std::vector<std::size_t> order = byStart(plan);
   {
     std::vector<std::vector<double>> at(n_arms);
     std::vector<double> free_from(n_arms, 0.0);
     for (std::size_t a = 0; a < n_arms; ++a)
       at[a] = replay.home(a);
-    for (std::size_t k : order)
+    for (const Ref& r : legs)
     {
-      const Leg& leg = plan.legs[k];
+      const Leg& leg = legOf(r);
       const auto a = static_cast<std::size_t>(leg.arm);
       double off = 0.0;
       for (std::size_t j = 0; j < at[a].size(); ++j)
         off = std::max(off, std::abs(leg.trajectory.q.front()[j] - at[a][j]));
       if (off > o.limit_tolerance)
-        problems.push_back(name(k) + ": starts " + fixed(off, 6) + " rad from where its arm is");
-      if (leg.start_time < free_from[a] - 1e-9)
-        problems.push_back(name(k) + ": starts before its arm's leg before it ends");
+        problems[r.plan].push_back(name(r.plan, r.leg) + ": starts " + fixed(off, 6) + " rad from where its arm is");
+      if (r.start < free_from[a] - 1e-9)
+        problems[r.plan].push_back(name(r.plan, r.leg) + ": starts before its arm's leg before it ends");
       at[a] = leg.trajectory.q.back();
-      free_from[a] = leg.end();
+      free_from[a] = r.end;
     }
   }
 
@@ -185,65 +233,81 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
   // knot; between two knots each moving arm goes straight in joint space, checked every
   // `resolution` rad with the others where they are then.
   std::vector<double> knots;
-  for (const Leg& leg : plan.legs)
-    for (double t : leg.trajectory.t)
-      knots.push_back(leg.start_time + t);
-  for (const GraspEvent& ev : plan.events)
-    knots.push_back(ev.time);
+  for (const Ref& r : legs)
+    for (double t : legOf(r).trajectory.t)
+      knots.push_back(r.start + t);
+  for (const Event& e : events)
+    knots.push_back(e.ev.time);
   std::sort(knots.begin(), knots.end());
   knots.erase(std::unique(knots.begin(), knots.end(), [](double a, double b) { return b - a < 1e-9; }),
               knots.end());
 
-  // Contact with the object is the grippers' job, but only while they take it, hold it
+  // Contact with an object is the grippers' job, but only while they take it, hold it
   // and let it go: an arm's gripper may touch it from the start of its last leg before
   // it grasps it (the approach, or the whole way when there is none) until the end of its
   // first leg after it lets it go (the back off, or the whole way home), and two grippers
-  // each other only while both may touch it (at a handoff). A gripper waiting elsewhere,
-  // on the way to where it approaches from, or on the way home after it backed off
-  // keeps clear of it.
-  std::vector<std::vector<std::pair<double, double>>> touch(n_arms);  // per arm, when
-  for (const GraspEvent& ev : plan.events)
+  // each other only while both may touch the same object (at a handoff). A gripper
+  // waiting elsewhere, on the way to where it approaches from, or on the way home after
+  // it backed off keeps clear of it.
+  using Windows = std::vector<std::pair<double, double>>;
+  std::vector<std::vector<Windows>> touch(n_plans, std::vector<Windows>(n_arms));  // per plan and arm
+  for (std::size_t i = 0; i < n_plans; ++i)
   {
-    const auto a = static_cast<std::size_t>(ev.arm);
-    if (ev.kind == GraspEvent::GRASP)
+    const TaskPlan& plan = plans[i];
+    const std::vector<std::size_t> order = byStart(plan);
+    for (const GraspEvent& ev : plan.events)
     {
-      double from = ev.time;  // the start of its last leg before the grasp
-      for (std::size_t k : order)
-        if (plan.legs[k].arm == ev.arm && plan.legs[k].start_time < ev.time - 1e-9)
-          from = plan.legs[k].start_time;
-      double until = std::numeric_limits<double>::infinity();  // its release
-      for (const GraspEvent& r : plan.events)
-        if (r.kind == GraspEvent::RELEASE && r.arm == ev.arm && r.time >= ev.time - 1e-9)
-        {
-          until = r.time;
-          break;
-        }
-      touch[a].emplace_back(from, until);
+      const auto a = static_cast<std::size_t>(ev.arm);
+      if (ev.kind == GraspEvent::GRASP)
+      {
+        double from = ev.time;  // the start of its last leg before the grasp
+        for (std::size_t k : order)
+          if (plan.legs[k].arm == ev.arm && plan.legs[k].start_time < ev.time - 1e-9)
+            from = plan.legs[k].start_time;
+        double until = std::numeric_limits<double>::infinity();  // its release
+        for (const GraspEvent& r : plan.events)
+          if (r.kind == GraspEvent::RELEASE && r.arm == ev.arm && r.time >= ev.time - 1e-9)
+          {
+            until = r.time;
+            break;
+          }
+        touch[i][a].emplace_back(starts[i] + from, starts[i] + until);
+      }
+      else
+        for (std::size_t k : order)  // its first leg after the release
+          if (plan.legs[k].arm == ev.arm && plan.legs[k].start_time >= ev.time - 1e-9)
+          {
+            touch[i][a].emplace_back(starts[i] + ev.time, starts[i] + plan.legs[k].end());
+            break;
+          }
     }
-    else
-      for (std::size_t k : order)  // its first leg after the release
-        if (plan.legs[k].arm == ev.arm && plan.legs[k].start_time >= ev.time - 1e-9)
-        {
-          touch[a].emplace_back(ev.time, plan.legs[k].end());
-          break;
-        }
   }
-  const auto touching = [&](std::size_t a, double t) {
-    return std::any_of(touch[a].begin(), touch[a].end(),
+  const auto touching = [&](std::size_t i, std::size_t a, double t) {
+    return std::any_of(touch[i][a].begin(), touch[i][a].end(),
                        [&](const auto& w) { return w.first - 1e-9 <= t && t <= w.second + 1e-9; });
   };
+  // Each plan's object: who holds it (-1: nobody), how, and how many handoffs so far.
+  std::vector<int> holder(n_plans, -1);
+  std::vector<Eigen::Isometry3d> held_in_tool(n_plans, Eigen::Isometry3d::Identity());
+  std::vector<std::size_t> meet(n_plans, 0);
+  std::map<std::string, Eigen::Isometry3d> resting;  // where each object lies while nobody holds it
+  for (const auto& ob : world.scene().objects)
+    resting[ob.name] = world.objectPose(ob.name);
   // The grippers' pairs for the stretch about time t (set again after each grasp and
-  // release, which change the object's pairs).
-  auto grant = [&](double t, int holder) {
+  // release, which change the objects' pairs).
+  auto grant = [&](double t) {
     for (std::size_t a = 0; a < n_arms; ++a)
       for (const auto& g : cw.gripperOwners(replay.collisionArm(a)))
       {
-        const bool a_touches = touching(a, t);
-        cw.allow(g, owner, static_cast<int>(a) == holder || a_touches);
+        for (std::size_t i = 0; i < n_plans; ++i)
+          if (body[i])
+            cw.allow(g, owner[i], static_cast<int>(a) == holder[i] || touching(i, a, t));
         for (std::size_t b = 0; b < n_arms; ++b)
           if (b != a)
           {
-            const bool both = a_touches && touching(b, t);
+            bool both = false;
+            for (std::size_t i = 0; i < n_plans && !both; ++i)
+              both = body[i] && touching(i, a, t) && touching(i, b, t);
             for (const auto& h : cw.gripperOwners(replay.collisionArm(b)))
               cw.allow(g, h, both);
           }
@@ -254,131 +318,142 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
     supports.push_back("obstacle/" + ob.id);
   supports.push_back("octree");
 
-  int holder = -1;
-  Eigen::Isometry3d held_in_tool = Eigen::Isometry3d::Identity();
-  std::size_t next_event = 0, meet = 0;
-  std::set<std::size_t> started, failed;
-  auto apply = [&](const GraspEvent& ev) {
+  std::size_t next_event = 0;
+  std::set<std::pair<std::size_t, std::size_t>> started, failed;  // (plan, leg)
+  auto apply = [&](const Event& e) {
+    const std::size_t i = e.plan;
+    const TaskPlan& plan = plans[i];
+    const GraspEvent& ev = e.ev;
     const int ca = replay.collisionArm(static_cast<std::size_t>(ev.arm));
     if (ev.kind == GraspEvent::GRASP)
     {
       const Eigen::Isometry3d object_pose =
-          holder >= 0 ? cw.toolPose(replay.collisionArm(static_cast<std::size_t>(holder)),
-                                    cw.configuration(replay.collisionArm(static_cast<std::size_t>(holder)))) *
-                            held_in_tool
-                      : world.objectPose(plan.object);
-      if (holder >= 0)
+          holder[i] >= 0 ? cw.toolPose(replay.collisionArm(static_cast<std::size_t>(holder[i])),
+                                       cw.configuration(replay.collisionArm(static_cast<std::size_t>(holder[i])))) *
+                               held_in_tool[i]
+                         : resting.at(plan.object);
+      if (holder[i] >= 0)
       {
         // A handoff: the object is where the plan says the meet point is.
-        if (meet >= plan.meet_points.size())
-          problems.push_back("a handoff at t " + fixed(ev.time) + " s that the plan's meet points do not list");
-        else if ((object_pose.translation() - plan.meet_points[meet]).norm() > o.object_tolerance)
-          problems.push_back("at the handoff at t " + fixed(ev.time) + " s the object is " +
-                             fixed((object_pose.translation() - plan.meet_points[meet]).norm()) +
-                             " m from meet point " + std::to_string(meet));
-        ++meet;
-        cw.detach(replay.collisionArm(static_cast<std::size_t>(holder)), false);
+        if (meet[i] >= plan.meet_points.size())
+          problems[i].push_back("a handoff at t " + fixed(ev.time) + " s that the plan's meet points do not list");
+        else if ((object_pose.translation() - plan.meet_points[meet[i]]).norm() > o.object_tolerance)
+          problems[i].push_back("at the handoff at t " + fixed(ev.time) + " s the object is " +
+                                fixed((object_pose.translation() - plan.meet_points[meet[i]]).norm()) +
+                                " m from meet point " + std::to_string(meet[i]));
+        ++meet[i];
+        cw.detach(replay.collisionArm(static_cast<std::size_t>(holder[i])), false);
       }
       const Eigen::Isometry3d tool = cw.toolPose(ca, cw.configuration(ca));
-      const double off = Obstacle{plan.object, body->shape, object_pose}.distance(tool.translation());
+      const double off = Obstacle{plan.object, body[i]->shape, object_pose}.distance(tool.translation());
       if (off > o.grasp_reach)
-        problems.push_back(world.arms()[static_cast<std::size_t>(ev.arm)].id + " takes the object at t " +
-                           fixed(ev.time) + " s with its tool point " + fixed(off) + " m from it");
-      held_in_tool = tool.inverse() * object_pose;
+        problems[i].push_back(world.arms()[static_cast<std::size_t>(ev.arm)].id + " takes the object at t " +
+                              fixed(ev.time) + " s with its tool point " + fixed(off) + " m from it");
+      held_in_tool[i] = tool.inverse() * object_pose;
       cw.removeObject(plan.object);
-      cw.attach(ca, plan.object, body->shape, held_in_tool);
-      holder = ev.arm;
+      cw.attach(ca, plan.object, body[i]->shape, held_in_tool[i]);
+      holder[i] = ev.arm;
     }
-    else if (ev.arm == holder)
+    else if (ev.arm == holder[i])
     {
       const Eigen::Isometry3d put = cw.detach(ca, true);
-      if ((put.translation() - goal.translation()).norm() > o.object_tolerance)
-        problems.push_back("the object is put down " + fixed((put.translation() - goal.translation()).norm()) +
-                           " m from its goal (t " + fixed(ev.time) + " s)");
-      holder = -1;
+      resting[plan.object] = put;
+      if ((put.translation() - goals[i].translation()).norm() > o.object_tolerance)
+        problems[i].push_back("the object is put down " + fixed((put.translation() - goals[i].translation()).norm()) +
+                              " m from its goal (t " + fixed(ev.time) + " s)");
+      holder[i] = -1;
     }
   };
-  for (std::size_t i = 0; i < knots.size(); ++i)
+  for (std::size_t n = 0; n < knots.size(); ++n)
   {
-    const double t0 = knots[i];
-    while (next_event < plan.events.size() && plan.events[next_event].time <= t0 + 1e-9)
-      apply(plan.events[next_event++]);
-    if (i + 1 == knots.size())
+    const double t0 = knots[n];
+    while (next_event < events.size() && events[next_event].ev.time <= t0 + 1e-9)
+      apply(events[next_event++]);
+    if (n + 1 == knots.size())
       break;
-    const double t1 = knots[i + 1];
+    const double t1 = knots[n + 1];
     // The legs that move over [t0, t1], where their arms are at each end.
-    std::vector<std::size_t> moving;
+    std::vector<const Ref*> moving;
     std::vector<std::vector<double>> q0, q1;
     double step = 0.0;
-    for (std::size_t k = 0; k < plan.legs.size(); ++k)
+    for (const Ref& r : legs)
     {
-      const Leg& leg = plan.legs[k];
-      if (leg.start_time > t0 + 1e-9 || leg.end() < t1 - 1e-9)
+      if (r.start > t0 + 1e-9 || r.end < t1 - 1e-9)
         continue;
-      if (started.insert(k).second && leg.kind == Leg::TRANSFER)
+      const Leg& leg = legOf(r);
+      if (started.insert({r.plan, r.leg}).second && leg.kind == Leg::TRANSFER)
       {
-        if (holder != leg.arm)
-          problems.push_back(name(k) + ": a transfer leg by an arm that does not hold the object");
-        else if (!leg.grasp.isApprox(held_in_tool, 1e-6))
-          problems.push_back(name(k) + ": its grasp is not where the gripper took the object");
+        if (holder[r.plan] != leg.arm)
+          problems[r.plan].push_back(name(r.plan, r.leg) + ": a transfer leg by an arm that does not hold the object");
+        else if (!leg.grasp.isApprox(held_in_tool[r.plan], 1e-6))
+          problems[r.plan].push_back(name(r.plan, r.leg) + ": its grasp is not where the gripper took the object");
       }
-      moving.push_back(k);
-      q0.push_back(leg.trajectory.at(t0 - leg.start_time));
-      q1.push_back(leg.trajectory.at(t1 - leg.start_time));
+      moving.push_back(&r);
+      q0.push_back(leg.trajectory.at(t0 - r.start));
+      q1.push_back(leg.trajectory.at(t1 - r.start));
       for (std::size_t j = 0; j < q0.back().size(); ++j)
         step = std::max(step, std::abs(q1.back()[j] - q0.back()[j]));
     }
     // The grippers' pairs as they are over [t0, t1]; lifting off and putting down touch
     // the support.
-    grant(0.5 * (t0 + t1), holder);
-    std::vector<std::string> granted;
-    for (std::size_t k : moving)
+    grant(0.5 * (t0 + t1));
+    std::vector<std::pair<std::string, std::string>> granted;
+    for (const Ref* r : moving)
     {
-      const Leg& leg = plan.legs[k];
+      const Leg& leg = legOf(*r);
       if (leg.purpose == "lift" || leg.purpose == "place")
         for (const auto& s : supports)
-          if (!cw.allowed(owner, s))
+          if (!cw.allowed(owner[r->plan], s))
           {
-            cw.allow(owner, s);
-            granted.push_back(s);
+            cw.allow(owner[r->plan], s);
+            granted.emplace_back(owner[r->plan], s);
           }
     }
-    const int n = std::max(1, static_cast<int>(std::ceil(step / o.resolution)));
-    for (int s = 1; s <= n && !moving.empty(); ++s)
+    const int steps = std::max(1, static_cast<int>(std::ceil(step / o.resolution)));
+    for (int s = 1; s <= steps && !moving.empty(); ++s)
     {
       std::vector<std::vector<double>> q(moving.size());
       for (std::size_t m = 0; m < moving.size(); ++m)
       {
         q[m].resize(q0[m].size());
         for (std::size_t j = 0; j < q[m].size(); ++j)
-          q[m][j] = q0[m][j] + (q1[m][j] - q0[m][j]) * s / n;
-        cw.setConfiguration(replay.collisionArm(static_cast<std::size_t>(plan.legs[moving[m]].arm)), q[m]);
+          q[m][j] = q0[m][j] + (q1[m][j] - q0[m][j]) * s / steps;
+        cw.setConfiguration(replay.collisionArm(static_cast<std::size_t>(legOf(*moving[m]).arm)), q[m]);
       }
       for (std::size_t m = 0; m < moving.size(); ++m)
       {
-        const std::size_t k = moving[m];
-        if (failed.count(k))
+        const Ref& r = *moving[m];
+        if (failed.count({r.plan, r.leg}))
           continue;
-        const auto c = cw.contacts(replay.collisionArm(static_cast<std::size_t>(plan.legs[k].arm)), q[m]);
+        const auto c = cw.contacts(replay.collisionArm(static_cast<std::size_t>(legOf(r).arm)), q[m]);
         if (!c.empty())
         {
-          failed.insert(k);
-          problems.push_back(name(k) + ": contact " + c.front().first + " - " + c.front().second + " at t " +
-                             fixed(t0 + (t1 - t0) * s / n) + " s");
+          failed.insert({r.plan, r.leg});
+          problems[r.plan].push_back(name(r.plan, r.leg) + ": contact " + c.front().first + " - " + c.front().second +
+                                     " at t " + fixed(t0 + (t1 - t0) * s / steps) + " s");
         }
       }
     }
-    for (const auto& s : granted)
-      cw.allow(owner, s, false);
+    for (const auto& [x, y] : granted)
+      cw.allow(x, y, false);
   }
-  while (next_event < plan.events.size())
-    apply(plan.events[next_event++]);
-  if (holder >= 0)
-    problems.push_back("the object is never put down");
-  if (meet != plan.meet_points.size())
-    problems.push_back("the plan lists " + std::to_string(plan.meet_points.size()) + " meet points but hands over " +
-                       std::to_string(meet) + " times");
+  while (next_event < events.size())
+    apply(events[next_event++]);
+  for (std::size_t i = 0; i < n_plans; ++i)
+  {
+    if (holder[i] >= 0)
+      problems[i].push_back("the object is never put down");
+    if (meet[i] != plans[i].meet_points.size())
+      problems[i].push_back("the plan lists " + std::to_string(plans[i].meet_points.size()) +
+                            " meet points but hands over " + std::to_string(meet[i]) + " times");
+  }
   return problems;
+}
+
+std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, const Eigen::Isometry3d& goal,
+                                   const PlanCheckOptions& o)
+{
+  return checkPlans(world, {plan}, {goal}, {0.0}, o).front();
 }
 
 namespace
@@ -442,6 +517,12 @@ std::vector<PlanFileTask> readPlanFile(const World& world, const std::string& fi
     PlanFileTask ft;
     TaskPlan& tp = ft.plan;
     tp.task = t["name"] ? r.text(t["name"], p + ".name") : std::to_string(i);
+    if (t["start_time"])
+    {
+      ft.start_time = r.num(t["start_time"], p + ".start_time");
+      if (!std::isfinite(ft.start_time) || ft.start_time < 0.0)
+        r.fail(p + ".start_time", "expected a time >= 0 [s]");
+    }
     tp.object = r.text(r.need(t, "object", p), p + ".object");
     if (!tp.object.empty() && !world.scene().object(tp.object))
       r.fail(p + ".object", "no object '" + tp.object + "' in the scene");
