@@ -16,6 +16,7 @@ add_message_files(FILES
   ResultCode.msg
   SharedSpaceEdge.msg
   SharedSpaceGraph.msg
+  TransferTask.msg
 )
 add_service_files(FILES
   GetArmSequence.srv
@@ -23,6 +24,7 @@ add_service_files(FILES
 )
 add_action_files(FILES
   PlanTransfer.action
+  PlanTransfers.action
 )
 generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs sensor_msgs shape_msgs std_msgs trajectory_msgs)
 

@@ -120,7 +120,8 @@ struct ManipulationOptions
   /// 5.5 ms instead of 2.3 (see the README).
   bool overlap = false;
   /// When set, called as the plan enters each stage, with its name: "arm sequence",
-  /// "pick by <arm>", "handoff <giver> -> <receiver>", "place by <arm>".
+  /// "pick by <arm>", "handoff <giver> -> <receiver>", "place by <arm>" (and planTasks
+  /// "task <name>" before each task's).
   std::function<void(const std::string& stage)> progress;
 };
 

@@ -1,8 +1,9 @@
 #pragma once
 /// @file transfer_planner_node.h
-/// The integration node: an actionlib server that plans transfers (arm sequence, meet
-/// points, every arm's motion) on the latest D-SSG. Goals that arrive together are
-/// queued and planned one at a time; every goal ends with a status and a result code.
+/// The integration node: actionlib servers that plan transfers (arm sequence, meet
+/// points, every arm's motion) on the latest D-SSG, one at a time or several together
+/// (scheduled to run at the same time where that is safe). Goals that arrive together
+/// are queued and planned one at a time; every goal ends with a status and a result code.
 /// Goals and cancels are answered while a plan runs; what graphs and obstacles bring
 /// meanwhile (each arm's latest base pose, the latest obstacles) is applied before the
 /// next plan. A canceled goal ends at once when queued; while planned, at the planner's
@@ -12,7 +13,7 @@
 /// Parameters (private): scene (required), robots_dir; remote_arm_planners (false): plan
 /// each leg's motion on the arm's planner node (service <arm_planners_ns><arm>/plan_arm_motion,
 /// arm_planners_ns "/" by default) instead of here.
-/// Action: plan_transfer (ssg_msgs/PlanTransfer).
+/// Actions: plan_transfer (ssg_msgs/PlanTransfer), plan_transfers (ssg_msgs/PlanTransfers).
 /// Subscribes: graph (ssg_msgs/SharedSpaceGraph: the arms' base poses),
 /// obstacles (ssg_msgs/ObstacleArray, in the graph frame).
 
@@ -20,6 +21,7 @@
 #include <ros/ros.h>
 #include <ssg_msgs/ObstacleArray.h>
 #include <ssg_msgs/PlanTransferAction.h>
+#include <ssg_msgs/PlanTransfersAction.h>
 #include <ssg_msgs/SharedSpaceGraph.h>
 
 #include <atomic>
@@ -31,6 +33,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <variant>
 
 #include "ssg_core/manipulation.h"
 
@@ -46,9 +49,14 @@ public:
 private:
   using Server = actionlib::ActionServer<ssg_msgs::PlanTransferAction>;
   using GoalHandle = Server::GoalHandle;
+  using TasksServer = actionlib::ActionServer<ssg_msgs::PlanTransfersAction>;
+  using TasksHandle = TasksServer::GoalHandle;
+  using AnyGoal = std::variant<GoalHandle, TasksHandle>;
 
-  void onGoal(GoalHandle gh);
-  void onCancel(GoalHandle gh);
+  template <typename Feedback, typename Handle>
+  void onGoal(Handle gh);
+  template <typename Result, typename Handle>
+  void onCancel(Handle gh);
   void onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg);
   void onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg);
   void work();
@@ -57,6 +65,9 @@ private:
   void applyPending(const std::map<int, Eigen::Isometry3d>& bases, std::optional<std::uint64_t> graph_version,
                     std::optional<std::vector<Obstacle>> obstacles);
   void plan(GoalHandle gh);
+  void planSeveral(TasksHandle gh);
+  /// The planner, built at the first goal.
+  ManipulationPlanner& planner();
   /// A leg's motion planned by World arm @p arm's planner node.
   PlanResult planRemotely(std::size_t arm, const std::vector<double>& start, const std::vector<double>& goal,
                           const PlanOptions& options);
@@ -74,11 +85,11 @@ private:
   std::map<std::size_t, ros::ServiceClient> arm_clients_;
 
   // Goals, and the latest graph and obstacles not yet applied, under queue_mutex_.
-  std::deque<GoalHandle> queue_;
+  std::deque<AnyGoal> queue_;
   std::map<int, Eigen::Isometry3d> pending_bases_;  // by graph node, the latest good pose of each
   std::optional<std::uint64_t> pending_graph_version_;
   std::optional<std::vector<Obstacle>> pending_obstacles_;  // checked, in the graph frame
-  std::optional<GoalHandle> active_;  // the goal being planned
+  std::optional<AnyGoal> active_;  // the goal being planned
   std::atomic<bool> cancel_active_{false};
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
@@ -86,6 +97,7 @@ private:
 
   ros::Subscriber graph_sub_, obstacle_sub_;
   std::unique_ptr<Server> server_;
+  std::unique_ptr<TasksServer> tasks_server_;
   std::thread worker_;
 };
 }  // namespace ssg

@@ -1450,6 +1450,8 @@ std::vector<TaskPlan> planTasks(World& world, ManipulationPlanner& planner, cons
   std::vector<TaskPlan> plans;
   for (const TaskSpec& t : tasks)
   {
+    if (options.progress)
+      options.progress("task " + t.name);
     TaskPlan tp = planner.plan(t.object, t.goal, options);
     tp.task = t.name;
     if (tp.ok())

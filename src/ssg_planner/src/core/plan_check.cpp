@@ -299,9 +299,12 @@ std::vector<std::vector<std::string>> checkPlans(const World& world, const std::
     for (std::size_t a = 0; a < n_arms; ++a)
       for (const auto& g : cw.gripperOwners(replay.collisionArm(a)))
       {
+        std::map<std::string, bool> may;  // per object (two plans may move one)
         for (std::size_t i = 0; i < n_plans; ++i)
           if (body[i])
-            cw.allow(g, owner[i], static_cast<int>(a) == holder[i] || touching(i, a, t));
+            may[owner[i]] = may[owner[i]] || static_cast<int>(a) == holder[i] || touching(i, a, t);
+        for (const auto& [object, on] : may)
+          cw.allow(g, object, on);
         for (std::size_t b = 0; b < n_arms; ++b)
           if (b != a)
           {

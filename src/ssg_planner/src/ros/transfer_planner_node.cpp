@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 #include "ssg_planner/conversions.h"
 #include "ssg_planner/node_util.h"
@@ -12,12 +13,35 @@ namespace ssg
 {
 namespace
 {
-template <typename GoalHandle>
-void publishStage(GoalHandle& gh, const std::string& stage)
+template <typename Feedback, typename Handle>
+void publishStage(Handle& gh, const std::string& stage)
 {
-  ssg_msgs::PlanTransferFeedback fb;
+  Feedback fb;
   fb.stage = stage;
   gh.publishFeedback(fb);
+}
+
+/// The planner options of a PlanTransfer or PlanTransfers goal; false and why when one
+/// is bad.
+template <typename Goal>
+bool optionsFrom(const Goal& goal, ManipulationOptions& o, std::string& why)
+{
+  if (goal.planner == "rrtstar")
+    o.motion.planner = PlanOptions::RRT_STAR;
+  else if (!goal.planner.empty() && goal.planner != "rrtconnect")
+  {
+    why = "planner '" + goal.planner + "' is not rrtconnect or rrtstar";
+    return false;
+  }
+  if (!std::isfinite(goal.time_limit) || goal.time_limit < 0.0)
+  {
+    why = "time_limit must be finite and not negative";
+    return false;
+  }
+  o.motion.time_limit = goal.time_limit > 0.0 ? goal.time_limit : 5.0;
+  o.motion.seed = goal.seed ? goal.seed : 1;
+  o.overlap = goal.overlap;
+  return true;
 }
 }  // namespace
 
@@ -35,11 +59,17 @@ TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh
   graph_sub_ = nh_.subscribe("graph", WORLD_QUEUE, &TransferPlannerNode::onGraph, this);
   obstacle_sub_ = nh_.subscribe("obstacles", WORLD_QUEUE, &TransferPlannerNode::onObstacles, this);
   worker_ = std::thread([this] { work(); });
-  server_ = std::make_unique<Server>(nh_, "plan_transfer", [this](GoalHandle gh) { onGoal(gh); },
-                                     [this](GoalHandle gh) { onCancel(gh); }, false);
+  server_ = std::make_unique<Server>(
+      nh_, "plan_transfer", [this](GoalHandle gh) { onGoal<ssg_msgs::PlanTransferFeedback>(gh); },
+      [this](GoalHandle gh) { onCancel<ssg_msgs::PlanTransferResult>(gh); }, false);
+  tasks_server_ = std::make_unique<TasksServer>(
+      nh_, "plan_transfers", [this](TasksHandle gh) { onGoal<ssg_msgs::PlanTransfersFeedback>(gh); },
+      [this](TasksHandle gh) { onCancel<ssg_msgs::PlanTransfersResult>(gh); }, false);
   server_->start();
-  ROS_INFO("transfer_planner: scene '%s', %zu arms, action %s, motions planned %s", world_->scene().name.c_str(),
-           world_->arms().size(), nh_.resolveName("plan_transfer").c_str(),
+  tasks_server_->start();
+  ROS_INFO("transfer_planner: scene '%s', %zu arms, actions %s and %s, motions planned %s",
+           world_->scene().name.c_str(), world_->arms().size(), nh_.resolveName("plan_transfer").c_str(),
+           nh_.resolveName("plan_transfers").c_str(),
            remote_ ? ("by the arm planners under " + arm_planners_ns_).c_str() : "here");
 }
 
@@ -54,10 +84,11 @@ TransferPlannerNode::~TransferPlannerNode()
     worker_.join();
 }
 
-void TransferPlannerNode::onGoal(GoalHandle gh)
+template <typename Feedback, typename Handle>
+void TransferPlannerNode::onGoal(Handle gh)
 {
   gh.setAccepted("queued");
-  publishStage(gh, "queued");
+  publishStage<Feedback>(gh, "queued");
   {
     std::lock_guard<std::mutex> lock(queue_mutex_);
     queue_.push_back(gh);
@@ -65,23 +96,25 @@ void TransferPlannerNode::onGoal(GoalHandle gh)
   queue_cv_.notify_one();
 }
 
-void TransferPlannerNode::onCancel(GoalHandle gh)
+template <typename Result, typename Handle>
+void TransferPlannerNode::onCancel(Handle gh)
 {
   std::lock_guard<std::mutex> lock(queue_mutex_);
+  const auto is = [&](const AnyGoal& g) { return std::holds_alternative<Handle>(g) && std::get<Handle>(g) == gh; };
   // The goal being planned stops at the planner's next check (its search, or its next
   // leg) and ends canceled, code CANCELED.
-  if (active_ && *active_ == gh)
+  if (active_ && is(*active_))
   {
     cancel_active_ = true;
     return;
   }
   for (auto it = queue_.begin(); it != queue_.end(); ++it)
-    if (*it == gh)
+    if (is(*it))
     {
-      ssg_msgs::PlanTransferResult r;
+      Result r;
       r.result.val = ssg_msgs::ResultCode::CANCELED;
       r.message = "canceled before planning";
-      it->setCanceled(r, r.message);
+      std::get<Handle>(*it).setCanceled(r, r.message);
       queue_.erase(it);
       return;
     }
@@ -148,7 +181,7 @@ void TransferPlannerNode::work()
 {
   for (;;)
   {
-    std::optional<GoalHandle> gh;
+    std::optional<AnyGoal> gh;
     std::map<int, Eigen::Isometry3d> bases;
     std::optional<std::uint64_t> graph_version;
     std::optional<std::vector<Obstacle>> obstacles;
@@ -182,24 +215,48 @@ void TransferPlannerNode::work()
       continue;
     try
     {
-      plan(*gh);
+      if (auto* one = std::get_if<GoalHandle>(&*gh))
+        plan(*one);
+      else
+        planSeveral(std::get<TasksHandle>(*gh));
     }
     catch (const std::exception& e)
     {
-      ssg_msgs::PlanTransferResult r;
-      r.result.val = ssg_msgs::ResultCode::FAILURE;
-      r.message = std::string("unexpected failure: ") + e.what();
-      gh->setAborted(r, r.message);
+      const std::string why = std::string("unexpected failure: ") + e.what();
+      std::visit(
+          [&](auto& h) {
+            using Result = std::conditional_t<std::is_same_v<std::decay_t<decltype(h)>, GoalHandle>,
+                                              ssg_msgs::PlanTransferResult, ssg_msgs::PlanTransfersResult>;
+            Result r;
+            r.result.val = ssg_msgs::ResultCode::FAILURE;
+            r.message = why;
+            h.setAborted(r, r.message);
+          },
+          *gh);
     }
     std::lock_guard<std::mutex> lock(queue_mutex_);
     active_.reset();
   }
 }
 
+ManipulationPlanner& TransferPlannerNode::planner()
+{
+  if (!planner_)
+  {
+    planner_ = std::make_unique<ManipulationPlanner>(*world_);
+    if (remote_)
+      planner_->setMotionPlanner([this](std::size_t arm, const std::vector<double>& start,
+                                        const std::vector<double>& to, const PlanOptions& options) {
+        return planRemotely(arm, start, to, options);
+      });
+  }
+  return *planner_;
+}
+
 void TransferPlannerNode::plan(GoalHandle gh)
 {
   const auto goal = gh.getGoal();
-  publishStage(gh, "planning");
+  publishStage<ssg_msgs::PlanTransferFeedback>(gh, "planning");
   ssg_msgs::PlanTransferResult r;
   auto reject = [&](int code, const std::string& message) {
     r.result.val = code;
@@ -211,28 +268,11 @@ void TransferPlannerNode::plan(GoalHandle gh)
   if (!fromMsg(goal->goal, target, why))
     return reject(ssg_msgs::ResultCode::INVALID_INPUT, "goal: " + why);
   ManipulationOptions o;
-  if (goal->planner == "rrtstar")
-    o.motion.planner = PlanOptions::RRT_STAR;
-  else if (!goal->planner.empty() && goal->planner != "rrtconnect")
-    return reject(ssg_msgs::ResultCode::INVALID_INPUT, "planner '" + goal->planner + "' is not rrtconnect or rrtstar");
-  if (!std::isfinite(goal->time_limit) || goal->time_limit < 0.0)
-    return reject(ssg_msgs::ResultCode::INVALID_INPUT, "time_limit must be finite and not negative");
-  o.motion.time_limit = goal->time_limit > 0.0 ? goal->time_limit : 5.0;
-  o.motion.seed = goal->seed ? goal->seed : 1;
-  o.overlap = goal->overlap;
+  if (!optionsFrom(*goal, o, why))
+    return reject(ssg_msgs::ResultCode::INVALID_INPUT, why);
   o.motion.canceled = [this] { return cancel_active_.load(); };
-  o.progress = [&gh](const std::string& stage) { publishStage(gh, stage); };
-
-  if (!planner_)
-  {
-    planner_ = std::make_unique<ManipulationPlanner>(*world_);
-    if (remote_)
-      planner_->setMotionPlanner([this](std::size_t arm, const std::vector<double>& start,
-                                        const std::vector<double>& to, const PlanOptions& options) {
-        return planRemotely(arm, start, to, options);
-      });
-  }
-  TaskPlan tp = planner_->plan(goal->object, target, o);
+  o.progress = [&gh](const std::string& stage) { publishStage<ssg_msgs::PlanTransferFeedback>(gh, stage); };
+  TaskPlan tp = planner().plan(goal->object, target, o);
   r.graph_version = graph_version_;
   r.result.val = resultCode(tp.code);
   r.message = tp.message;
@@ -242,6 +282,71 @@ void TransferPlannerNode::plan(GoalHandle gh)
     gh.setSucceeded(r, r.message);
   }
   else if (tp.code == TaskCode::CANCELED)
+    gh.setCanceled(r, r.message);
+  else
+    gh.setAborted(r, r.message);
+}
+
+void TransferPlannerNode::planSeveral(TasksHandle gh)
+{
+  const auto goal = gh.getGoal();
+  publishStage<ssg_msgs::PlanTransfersFeedback>(gh, "planning");
+  ssg_msgs::PlanTransfersResult r;
+  auto reject = [&](int code, const std::string& message) {
+    r.result.val = code;
+    r.message = message;
+    gh.setAborted(r, message);
+  };
+  if (goal->tasks.empty())
+    return reject(ssg_msgs::ResultCode::INVALID_INPUT, "tasks: no task to plan");
+  std::vector<TaskSpec> tasks(goal->tasks.size());
+  std::string why;
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+  {
+    const auto& t = goal->tasks[i];
+    tasks[i].name = t.name.empty() ? std::to_string(i) : t.name;
+    tasks[i].object = t.object;
+    if (!fromMsg(t.goal, tasks[i].goal, why))
+      return reject(ssg_msgs::ResultCode::INVALID_INPUT, "tasks[" + std::to_string(i) + "].goal: " + why);
+  }
+  ManipulationOptions o;
+  if (!optionsFrom(*goal, o, why))
+    return reject(ssg_msgs::ResultCode::INVALID_INPUT, why);
+  o.motion.canceled = [this] { return cancel_active_.load(); };
+  o.progress = [&gh](const std::string& stage) { publishStage<ssg_msgs::PlanTransfersFeedback>(gh, stage); };
+  const std::vector<TaskPlan> plans = ssg::planTasks(*world_, planner(), tasks, o);
+  const Schedule schedule = scheduleTasks(planner(), plans);
+  r.graph_version = graph_version_;
+  r.result.val = ssg_msgs::ResultCode::SUCCESS;
+  std::size_t together = 0;
+  bool canceled = false;
+  for (std::size_t i = 0; i < plans.size(); ++i)
+  {
+    const TaskPlan& tp = plans[i];
+    ssg_msgs::ResultCode code;
+    code.val = resultCode(tp.code);
+    r.results.push_back(code);
+    r.messages.push_back(tp.message);
+    ssg_msgs::ManipulationPlan none;
+    none.object = tp.object;
+    r.plans.push_back(tp.ok() ? toMsg(*world_, tp) : none);
+    r.start_times.push_back(schedule.offsets[i]);
+    r.concurrent.push_back(schedule.concurrent[i]);
+    together += schedule.concurrent[i];
+    if (tp.ok())
+      continue;
+    if (r.result.val == ssg_msgs::ResultCode::SUCCESS)
+      r.result.val = code.val;
+    r.message += (r.message.empty() ? "" : "; ") + ("task " + tp.task + ": " + taskCodeName(tp.code) + ": " + tp.message);
+    canceled |= tp.code == TaskCode::CANCELED;
+  }
+  if (r.result.val == ssg_msgs::ResultCode::SUCCESS)
+  {
+    r.message = std::to_string(plans.size()) + " tasks planned, " + std::to_string(together) +
+                " of them at the same time as an earlier one";
+    gh.setSucceeded(r, r.message);
+  }
+  else if (canceled)
     gh.setCanceled(r, r.message);
   else
     gh.setAborted(r, r.message);
