@@ -1285,4 +1285,24 @@ TEST(Manipulation, TasksInTurnPlanAroundWhatTheTasksBeforePutDown)
     EXPECT_TRUE(problems.empty()) << problems.front();
   // A planner of another World plans none of these.
   EXPECT_THROW(ssg::planTasks(grocery, planner, grocery.scene().tasks, {}), std::invalid_argument);
+
+  // One object there and back: the second task takes it where the first put it (r2 hands
+  // it back to r1), after the first; the two replay sound together, each object's
+  // grippers allowed by both.
+  ssg::World parallel = load("planar_parallel");
+  ssg::ManipulationPlanner pp(parallel);
+  const ssg::TaskSpec there = parallel.scene().tasks.at(0);
+  ASSERT_EQ(there.object, "o1");
+  ssg::TaskSpec back = there;
+  back.name = "back";
+  back.goal = parallel.objectPose("o1");
+  const auto twice = ssg::planTasks(parallel, pp, {there, back}, {});
+  ASSERT_TRUE(twice[0].ok() && twice[1].ok()) << twice[1].message;
+  EXPECT_EQ(ids(parallel, twice[1].sequence), (std::vector<std::string>{"r2/arm", "r1/arm"}));
+  EXPECT_TRUE(twice[1].object_start.isApprox(twice[0].object_end));
+  const auto ps = ssg::scheduleTasks(pp, twice);
+  EXPECT_FALSE(ps.concurrent[1]);
+  EXPECT_NEAR(ps.offsets[1], twice[0].end(), 1e-9);
+  for (const auto& problems : ssg::checkPlans(parallel, twice, {there.goal, back.goal}, ps.offsets))
+    EXPECT_TRUE(problems.empty()) << problems.front();
 }
