@@ -205,8 +205,9 @@ private:
 
 /// Plans @p tasks in order, each in the world the plans before it leave: the objects that
 /// they moved where they put them down (as World::apply of MOVE_OBJECT would), the arms
-/// home. The World's objects are put back where they were afterwards. @p planner must
-/// plan @p world (else std::invalid_argument). Each plan's task is the task's name.
+/// home. The World's objects are put back where they were afterwards (also when planning
+/// throws). @p planner must plan @p world (else std::invalid_argument). Each plan's task
+/// is the task's name.
 std::vector<TaskPlan> planTasks(World& world, ManipulationPlanner& planner, const std::vector<TaskSpec>& tasks,
                                 const ManipulationOptions& options);
 

@@ -1447,35 +1447,44 @@ std::vector<TaskPlan> planTasks(World& world, ManipulationPlanner& planner, cons
   if (&planner.world() != &world)
     throw std::invalid_argument("planTasks: the planner plans another World");
   std::map<std::string, Eigen::Isometry3d> found;  // where the World had the objects moved
-  std::vector<TaskPlan> plans;
-  for (const TaskSpec& t : tasks)
-  {
-    if (options.progress)
-      options.progress("task " + t.name);
-    TaskPlan tp = planner.plan(t.object, t.goal, options);
-    tp.task = t.name;
-    if (tp.ok())
-    {
-      found.emplace(t.object, world.objectPose(t.object));  // (the first time only)
-      DisturbanceSpec put;
-      put.action = DisturbanceSpec::MOVE_OBJECT;
-      put.target = t.object;
-      put.pose = tp.object_end;
-      world.apply(put);
+  const auto put = [&](const std::string& object, const Eigen::Isometry3d& pose) {
+    DisturbanceSpec move;
+    move.action = DisturbanceSpec::MOVE_OBJECT;
+    move.target = object;
+    move.pose = pose;
+    world.apply(move);
+  };
+  // The World as it was, also when planning throws (a node goes on serving).
+  const auto restore = [&] {
+    for (const auto& [object, pose] : found)
+      put(object, pose);
+    if (!found.empty())
       planner.update();
-    }
-    plans.push_back(std::move(tp));
-  }
-  for (const auto& [object, pose] : found)
+  };
+  std::vector<TaskPlan> plans;
+  try
   {
-    DisturbanceSpec back;
-    back.action = DisturbanceSpec::MOVE_OBJECT;
-    back.target = object;
-    back.pose = pose;
-    world.apply(back);
+    for (const TaskSpec& t : tasks)
+    {
+      if (options.progress)
+        options.progress("task " + t.name);
+      TaskPlan tp = planner.plan(t.object, t.goal, options);
+      tp.task = t.name;
+      if (tp.ok())
+      {
+        found.emplace(t.object, world.objectPose(t.object));  // (the first time only)
+        put(t.object, tp.object_end);
+        planner.update();
+      }
+      plans.push_back(std::move(tp));
+    }
   }
-  if (!found.empty())
-    planner.update();
+  catch (...)
+  {
+    restore();
+    throw;
+  }
+  restore();
   return plans;
 }
 
