@@ -12,8 +12,9 @@ import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
-from ssg_msgs.msg import PlanTransfersAction, PlanTransfersGoal, ResultCode, TransferTask
-from transfer_goals import check_file, plan_file, transfer_goal, wait_done
+from ssg_msgs.msg import (PlanTransfersAction, PlanTransfersActionFeedback, PlanTransfersGoal, ResultCode,
+                          TransferTask)
+from transfer_goals import check_file, plan_file, transfer_goal, wait_done, wait_until
 
 O1_START, O1_GOAL = (-0.2, 0.8, 0.0), (0.6, 0.8, 0.0)  # the scene's o1, and its task's goal
 O2_GOAL = (0.6, -0.15, 0.0)
@@ -66,6 +67,28 @@ class TestTransferPlannerTasks(unittest.TestCase):
         self.assertEqual(list(res.start_times), [0.0, 0.0])
         self.assertGreaterEqual(res.graph_version, 1)
         self.check_together(g, res)
+
+    def test_feedback_names_each_task(self):
+        # (From the feedback topic itself, as test_transfer_planner does: the client drops
+        # feedback that comes after the result.)
+        stages = []
+        rospy.Subscriber("plan_transfers/feedback", PlanTransfersActionFeedback, lambda m: stages.append(m))
+        rospy.sleep(0.5)
+        c = actionlib.SimpleActionClient("plan_transfers", PlanTransfersAction)
+        self.assertTrue(c.wait_for_server(rospy.Duration(60)), "no server plan_transfers")
+        ours = []
+        deadline = rospy.Time.now() + rospy.Duration(30)
+        while not ours and rospy.Time.now() < deadline:  # until the subscription is connected
+            c.send_goal(tasks_goal([task("carry_o1", "o1", O1_GOAL), task("carry_o2", "o2", O2_GOAL)], seed=2))
+            self.assertTrue(wait_done(c, 90), "no result")
+            goal_id = c.gh.comm_state_machine.action_goal.goal_id.id
+            wait_until(lambda: any(m.feedback.stage == "task carry_o2" for m in stages
+                                   if m.status.goal_id.id == goal_id), 5)
+            ours = [m.feedback.stage for m in stages if m.status.goal_id.id == goal_id]
+        self.assertEqual(ours[:3], ["queued", "planning", "task carry_o1"], ours)
+        self.assertIn("pick by r1/arm", ours)
+        self.assertLess(ours.index("task carry_o1"), ours.index("task carry_o2"))
+        self.assertIn("pick by r3/arm", ours[ours.index("task carry_o2"):])
 
     def test_an_object_moved_again_waits_and_is_taken_where_it_was_put(self):
         g = tasks_goal([task("there", "o1", O1_GOAL), task("back", "o1", O1_START)])
