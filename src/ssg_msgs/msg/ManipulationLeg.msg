@@ -8,4 +8,5 @@ string purpose                  # "pick", "approach", "lift", "to meet point", "
                                 # "retreat", "to goal", "place"
 geometry_msgs/Pose grasp        # TRANSFER: the held object's pose in the arm's tip (gripper) frame [m]
 float64 start_time              # from the start of the plan [s]
-trajectory_msgs/JointTrajectory trajectory  # time_from_start from start_time [s], positions [rad]
+trajectory_msgs/JointTrajectory trajectory  # joint names "<robot>/<joint>" (as PlanArmMotion's); time_from_start
+                                            # from start_time [s], positions [rad]

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <set>
 
 #include "ssg_planner/conversions.h"
 #include "ssg_planner/markers.h"
@@ -198,4 +199,34 @@ TEST(Conversions, PlanningSceneGoesToTheArmPlannerAndBadScenesAreRefused)
   EXPECT_DOUBLE_EQ(r.trajectory.t[1], 0.5);
   res.trajectory.points.clear();
   EXPECT_FALSE(ssg::fromPlanArmMotion(res).ok());  // SUCCESS with nothing in it
+}
+
+TEST(Conversions, APlanNamesEachJointByItsRobot)
+{
+  // The grocery's two FANUCs both have a joint_1: in the plan message each leg's joints
+  // are "<robot>/<joint>", as the arm planners name them, in the arm's joint order.
+  ssg::WorldOptions wo;
+  wo.cache_dir = ssg_test::tempDir() + "/reach";
+  const ssg::World world = ssg::World::load(ssg_test::scenesDir() + "/grocery_four_arms.yaml", wo);
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  const ssg::TaskPlan tp = planner.plan(task.object, task.goal, ssg::ManipulationOptions());
+  ASSERT_TRUE(tp.ok()) << tp.message;
+  const ssg_msgs::ManipulationPlan m = ssg::toMsg(world, tp);
+  ASSERT_EQ(m.legs.size(), tp.legs.size());
+  std::set<std::string> fanuc_joints;
+  for (std::size_t k = 0; k < m.legs.size(); ++k)
+  {
+    const ssg::WorldArm& arm = world.arms()[static_cast<std::size_t>(tp.legs[k].arm)];
+    const std::string robot = world.scene().robots[arm.robot].name;
+    const auto& names = arm.chain->jointNames();
+    ASSERT_EQ(m.legs[k].trajectory.joint_names.size(), names.size());
+    for (std::size_t j = 0; j < names.size(); ++j)
+    {
+      EXPECT_EQ(m.legs[k].trajectory.joint_names[j], robot + "/" + names[j]);
+      if (robot.rfind("fanuc", 0) == 0)
+        fanuc_joints.insert(m.legs[k].trajectory.joint_names[j]);
+    }
+  }
+  EXPECT_TRUE(fanuc_joints.count("fanuc_a/joint_1") && fanuc_joints.count("fanuc_b/joint_1"));
 }

@@ -47,7 +47,8 @@ class TestTransferPlanner(unittest.TestCase):
             self.assertGreater(len(res.plan.legs), 3)
             self.assertGreaterEqual(res.graph_version, 1)
             for leg in res.plan.legs:
-                self.assertEqual(len(leg.trajectory.joint_names), 1)
+                # "<robot>/<joint>", as the arm planners name them (r1 to r6 each have a joint_1).
+                self.assertEqual(list(leg.trajectory.joint_names), [leg.arm.split("/")[0] + "/joint_1"])
                 self.assertGreaterEqual(len(leg.trajectory.points), 1)
             check_plan(self, res.plan, g)
 

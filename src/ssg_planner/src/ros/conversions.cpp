@@ -257,7 +257,9 @@ ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& tp)
     l.purpose = leg.purpose;
     l.grasp = toMsg(leg.grasp);
     l.start_time = leg.start_time;
-    l.trajectory = toMsg(leg.trajectory);
+    // Joint names "<robot>/<joint>", unique among all the arms (two FANUCs both have a
+    // joint_1), as PlanArmMotion's.
+    l.trajectory = toMsg(leg.trajectory, world.scene().robots[world.arms()[leg.arm].robot].name + "/");
     m.legs.push_back(l);
   }
   m.planning_time = tp.t_total / 1000.0;
