@@ -381,6 +381,11 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
       for (const auto& gb : cw.gripperOwners(collision_arm_[b]))
         cw.allow(ga, gb, on);
   };
+  // The same with a handoff's partner arm, or nothing when there is none (-1).
+  auto allowPartner = [&](std::size_t a, int partner, bool on) {
+    if (partner >= 0)
+      allowHands(a, static_cast<std::size_t>(partner), on);
+  };
   auto addLeg = [&](std::size_t a, Leg::Kind kind, const std::string& purpose, const PlanResult& r,
                     const Eigen::Isometry3d& grasp, bool advance = true) {
     Leg leg;
@@ -603,15 +608,11 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     if (planar(a))
       return false;  // a planar arm's IK is position only: no straight approach to offer
     const int c = collision_arm_[a];
-    const auto hands = [&](bool on) {
-      if (partner >= 0)
-        allowHands(a, static_cast<std::size_t>(partner), on);
-    };
     allowGripper(a, false);
-    hands(false);
+    allowPartner(a, partner, false);
     bool ok = shifted(a, q, away, q_off, distances);
     allowGripper(a, true);
-    hands(true);
+    allowPartner(a, partner, true);
     const auto tm = Clock::now();
     ok = ok && ArmPlanner(cw, c).straightFree(q_off, q, opt.motion);
     t_motion += ms(tm, Clock::now());
@@ -635,15 +636,13 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     {
       addLeg(a, Leg::TRANSIT, "back off", r, Eigen::Isometry3d::Identity());
       allowGripper(a, false);
-      if (partner >= 0)
-        allowHands(a, static_cast<std::size_t>(partner), false);
+      allowPartner(a, partner, false);
     }
     const bool ok = move(a, home_[a], r);
     if (ok)
       addLeg(a, Leg::TRANSIT, "retreat", r, Eigen::Isometry3d::Identity());
     allowGripper(a, false);
-    if (partner >= 0)
-      allowHands(a, static_cast<std::size_t>(partner), false);
+    allowPartner(a, partner, false);
     return ok;
   };
 
@@ -916,8 +915,8 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     // The giver brings the object and the receiver comes to take it, grippers facing;
     // when the receiver stands in the giver's way, it goes first (prioritised planning).
     // When the arms cannot get to a handoff, the next one is tried. The grippers may
-    // touch each other on the moves where the receiver's may touch the object.
-    const auto hands = cw.allowGrippers(ca, cb);
+    // touch each other on the moves where the receiver's may touch the object (each
+    // move sets it; the giver's way home leaves it forbidden).
     const HandoffSolution* chosen = nullptr;
     std::string failure;
     const std::size_t legs_before = tp.legs.size();
@@ -1006,7 +1005,6 @@ TaskPlan ManipulationPlanner::planAlong(const std::string& object, const Eigen::
     // The giver goes home, backing off against its approach first.
     if (!goHome(a, back(a, hs.giver_q), r, static_cast<int>(b)))
       return finish(taskCode(r.code), world_.arms()[a].id + " retreat: " + r.message);
-    cw.revokeAllowed(hands);
   }
 
   const std::size_t last = static_cast<std::size_t>(tp.sequence.back());

@@ -296,25 +296,30 @@ std::vector<std::vector<std::string>> checkPlans(const World& world, const std::
   // The grippers' pairs for the stretch about time t (set again after each grasp and
   // release, which change the objects' pairs).
   auto grant = [&](double t) {
+    std::vector<std::vector<bool>> now(n_plans, std::vector<bool>(n_arms));  // touching(i, a, t)
+    for (std::size_t i = 0; i < n_plans; ++i)
+      for (std::size_t a = 0; a < n_arms; ++a)
+        now[i][a] = body[i] && touching(i, a, t);
     for (std::size_t a = 0; a < n_arms; ++a)
+    {
+      std::map<std::string, bool> may;  // per object (two plans may move one)
+      for (std::size_t i = 0; i < n_plans; ++i)
+        if (body[i])
+          may[owner[i]] = may[owner[i]] || static_cast<int>(a) == holder[i] || now[i][a];
+      std::vector<bool> both(n_arms, false);  // with b's gripper: both may touch one object
+      for (std::size_t b = 0; b < n_arms; ++b)
+        for (std::size_t i = 0; i < n_plans && b != a; ++i)
+          both[b] = both[b] || (now[i][a] && now[i][b]);
       for (const auto& g : cw.gripperOwners(replay.collisionArm(a)))
       {
-        std::map<std::string, bool> may;  // per object (two plans may move one)
-        for (std::size_t i = 0; i < n_plans; ++i)
-          if (body[i])
-            may[owner[i]] = may[owner[i]] || static_cast<int>(a) == holder[i] || touching(i, a, t);
         for (const auto& [object, on] : may)
           cw.allow(g, object, on);
         for (std::size_t b = 0; b < n_arms; ++b)
           if (b != a)
-          {
-            bool both = false;
-            for (std::size_t i = 0; i < n_plans && !both; ++i)
-              both = body[i] && touching(i, a, t) && touching(i, b, t);
             for (const auto& h : cw.gripperOwners(replay.collisionArm(b)))
-              cw.allow(g, h, both);
-          }
+              cw.allow(g, h, both[b]);
       }
+    }
   };
   std::vector<std::string> supports;  // what lifting off and putting down touch
   for (const auto& ob : world.graph().obstacles())
