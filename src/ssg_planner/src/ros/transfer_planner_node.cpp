@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <type_traits>
 
 #include "ssg_planner/conversions.h"
 #include "ssg_planner/node_util.h"
@@ -19,6 +18,15 @@ void publishStage(Handle& gh, const std::string& stage)
   Feedback fb;
   fb.stage = stage;
   gh.publishFeedback(fb);
+}
+
+/// Ends goal @p gh aborted, with @p code and @p message in its result @p r.
+template <typename Result, typename Handle>
+void abortGoal(Handle& gh, Result& r, int code, const std::string& message)
+{
+  r.result.val = code;
+  r.message = message;
+  gh.setAborted(r, message);
 }
 
 /// The planner options of a PlanTransfer or PlanTransfers goal; false and why when one
@@ -223,16 +231,16 @@ void TransferPlannerNode::work()
     catch (const std::exception& e)
     {
       const std::string why = std::string("unexpected failure: ") + e.what();
-      std::visit(
-          [&](auto& h) {
-            using Result = std::conditional_t<std::is_same_v<std::decay_t<decltype(h)>, GoalHandle>,
-                                              ssg_msgs::PlanTransferResult, ssg_msgs::PlanTransfersResult>;
-            Result r;
-            r.result.val = ssg_msgs::ResultCode::FAILURE;
-            r.message = why;
-            h.setAborted(r, r.message);
-          },
-          *gh);
+      if (auto* one = std::get_if<GoalHandle>(&*gh))
+      {
+        ssg_msgs::PlanTransferResult r;
+        abortGoal(*one, r, ssg_msgs::ResultCode::FAILURE, why);
+      }
+      else
+      {
+        ssg_msgs::PlanTransfersResult r;
+        abortGoal(std::get<TasksHandle>(*gh), r, ssg_msgs::ResultCode::FAILURE, why);
+      }
     }
     std::lock_guard<std::mutex> lock(queue_mutex_);
     active_.reset();
@@ -258,11 +266,7 @@ void TransferPlannerNode::plan(GoalHandle gh)
   const auto goal = gh.getGoal();
   publishStage<ssg_msgs::PlanTransferFeedback>(gh, "planning");
   ssg_msgs::PlanTransferResult r;
-  auto reject = [&](int code, const std::string& message) {
-    r.result.val = code;
-    r.message = message;
-    gh.setAborted(r, message);
-  };
+  auto reject = [&](int code, const std::string& message) { abortGoal(gh, r, code, message); };
   Eigen::Isometry3d target;
   std::string why;
   if (!fromMsg(goal->goal, target, why))
@@ -292,11 +296,7 @@ void TransferPlannerNode::planSeveral(TasksHandle gh)
   const auto goal = gh.getGoal();
   publishStage<ssg_msgs::PlanTransfersFeedback>(gh, "planning");
   ssg_msgs::PlanTransfersResult r;
-  auto reject = [&](int code, const std::string& message) {
-    r.result.val = code;
-    r.message = message;
-    gh.setAborted(r, message);
-  };
+  auto reject = [&](int code, const std::string& message) { abortGoal(gh, r, code, message); };
   if (goal->tasks.empty())
     return reject(ssg_msgs::ResultCode::INVALID_INPUT, "tasks: no task to plan");
   std::vector<TaskSpec> tasks(goal->tasks.size());
