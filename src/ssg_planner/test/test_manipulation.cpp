@@ -1061,16 +1061,7 @@ TEST(Manipulation, SpaceTimeCheckFindsArmsThatMeetOnlyWhenBothMove)
     return tp;
   };
   const std::vector<ssg::TaskPlan> brushes{brush(1, -1.0), brush(2, 1.0)};
-  auto at = [&](const ssg::TaskPlan& tp, double t) {
-    const auto& leg = tp.legs[0];
-    const auto& tr = leg.trajectory;
-    const double local = std::clamp(t - leg.start_time, 0.0, tr.duration());
-    std::size_t k = 1;
-    while (k + 1 < tr.t.size() && tr.t[k] < local)
-      ++k;
-    const double f = (local - tr.t[k - 1]) / (tr.t[k] - tr.t[k - 1]);
-    return std::vector<double>{tr.q[k - 1][0] + f * (tr.q[k][0] - tr.q[k - 1][0])};
-  };
+  auto at = [&](const ssg::TaskPlan& tp, double t) { return tp.legs[0].trajectory.at(t - tp.legs[0].start_time); };
   auto touchAt = [&](double t) {
     cw.setConfiguration(c3, at(brushes[1], t));
     const bool hit = cw.inCollision(c2, at(brushes[0], t));
