@@ -1297,3 +1297,48 @@ TEST(Manipulation, TasksInTurnPlanAroundWhatTheTasksBeforePutDown)
   for (const auto& problems : ssg::checkPlans(parallel, twice, {there.goal, back.goal}, ps.offsets))
     EXPECT_TRUE(problems.empty()) << problems.front();
 }
+
+TEST(PlanCheck, AnArmInTwoTasksAtOnceIsNamed)
+{
+  // Two tasks that need one arm at the same time: the replay names them and stops there
+  // (it cannot say where the arm is), and does not throw.
+  const ssg::World world = load("planar_parallel");
+  ssg::ManipulationPlanner planner(world);
+  const ssg::TaskSpec& task = world.scene().tasks.at(0);
+  const ssg::TaskPlan tp = planner.plan(task.object, task.goal, ssg::ManipulationOptions());
+  ASSERT_TRUE(tp.ok()) << tp.message;
+  const auto both = ssg::checkPlans(world, {tp, tp}, {task.goal, task.goal}, {0.0, 0.0});
+  EXPECT_TRUE(both[0].empty()) << both[0].front();
+  EXPECT_TRUE(says(both[1], "starts before its arm's leg before it ends"))
+      << (both[1].empty() ? "sound" : both[1].front());
+
+  // r1 stands still holding o1 while r2 comes to take it: a second task that has r1
+  // take o2 then does not use r1 in two legs at once, but r1 would hold two objects.
+  const auto receive = std::find_if(tp.legs.begin(), tp.legs.end(), [](const ssg::Leg& l) { return l.purpose == "receive"; });
+  ASSERT_NE(receive, tp.legs.end());
+  const int r1 = tp.sequence.front();
+  ssg::TaskPlan other;
+  other.task = "carry_o2";
+  other.object = "o2";
+  other.code = ssg::TaskCode::SUCCESS;
+  other.sequence = {r1};
+  ssg::Leg wait;
+  wait.arm = r1;
+  wait.kind = ssg::Leg::TRANSIT;
+  wait.purpose = "pick";
+  const std::vector<double> q = [&] {
+    for (auto l = tp.legs.rbegin(); l != tp.legs.rend(); ++l)
+      if (l->arm == r1 && l->end() <= receive->start_time + 1e-9)
+        return l->trajectory.q.back();
+    return std::vector<double>();
+  }();
+  ASSERT_FALSE(q.empty());
+  wait.trajectory.t = {0.0, 0.1};
+  wait.trajectory.q = {q, q};
+  other.legs = {wait};
+  other.events = {{ssg::GraspEvent::GRASP, r1, 0.1}};
+  const auto held =
+      ssg::checkPlans(world, {tp, other}, {task.goal, world.scene().tasks.at(1).goal}, {0.0, receive->start_time});
+  EXPECT_TRUE(says(held[1], "r1/arm takes o2 at t ") && says(held[1], " s while it holds o1"))
+      << (held[1].empty() ? "sound" : held[1].front());
+}

@@ -44,7 +44,9 @@ std::vector<std::string> checkPlan(const World& world, const TaskPlan& plan, con
 /// @p goals [i]: every arm of every plan where its plan has it, each object where the
 /// scene has it until it is taken, then in its gripper, then where it was put down (a
 /// later plan's arms must keep clear of it there). What is wrong with each plan, as
-/// checkPlan says it (checkPlan is this with one plan from 0).
+/// checkPlan says it (checkPlan is this with one plan from 0). An arm in two legs at
+/// once, or taking an object while it holds another, is named and ends the replay there
+/// (where the arm is, or what it holds, is then not one thing).
 std::vector<std::vector<std::string>> checkPlans(const World& world, const std::vector<TaskPlan>& plans,
                                                  const std::vector<Eigen::Isometry3d>& goals,
                                                  const std::vector<double>& starts,

@@ -207,8 +207,10 @@ std::vector<std::vector<std::string>> checkPlans(const World& world, const std::
   std::stable_sort(events.begin(), events.end(),
                    [](const Event& a, const Event& b) { return a.ev.time < b.ev.time; });
 
-  // Each arm starts each leg where it is, and moves in one leg at a time.
+  // Each arm starts each leg where it is, and moves in one leg at a time (else the replay
+  // cannot say where it is, and stops here).
   {
+    bool overlapping = false;
     std::vector<std::vector<double>> at(n_arms);
     std::vector<double> free_from(n_arms, 0.0);
     for (std::size_t a = 0; a < n_arms; ++a)
@@ -223,10 +225,15 @@ std::vector<std::vector<std::string>> checkPlans(const World& world, const std::
       if (off > o.limit_tolerance)
         problems[r.plan].push_back(name(r.plan, r.leg) + ": starts " + fixed(off, 6) + " rad from where its arm is");
       if (r.start < free_from[a] - 1e-9)
+      {
         problems[r.plan].push_back(name(r.plan, r.leg) + ": starts before its arm's leg before it ends");
+        overlapping = true;
+      }
       at[a] = leg.trajectory.q.back();
-      free_from[a] = r.end;
+      free_from[a] = std::max(free_from[a], r.end);
     }
+    if (overlapping)
+      return problems;
   }
 
   // The replay in time: every moment where a leg has a point, a grasp or a release is a
@@ -328,11 +335,19 @@ std::vector<std::vector<std::string>> checkPlans(const World& world, const std::
 
   std::size_t next_event = 0;
   std::set<std::pair<std::size_t, std::size_t>> started, failed;  // (plan, leg)
+  // False when the replay cannot go on: an arm takes an object while it holds another.
   auto apply = [&](const Event& e) {
     const std::size_t i = e.plan;
     const TaskPlan& plan = plans[i];
     const GraspEvent& ev = e.ev;
     const int ca = replay.collisionArm(static_cast<std::size_t>(ev.arm));
+    Obstacle held;
+    if (ev.kind == GraspEvent::GRASP && cw.heldObject(ca, held))
+    {
+      problems[i].push_back(world.arms()[static_cast<std::size_t>(ev.arm)].id + " takes " + plan.object + " at t " +
+                            fixed(ev.time) + " s while it holds " + held.id);
+      return false;
+    }
     if (ev.kind == GraspEvent::GRASP)
     {
       const Eigen::Isometry3d object_pose =
@@ -371,12 +386,14 @@ std::vector<std::vector<std::string>> checkPlans(const World& world, const std::
                               " m from its goal (t " + fixed(ev.time) + " s)");
       holder[i] = -1;
     }
+    return true;
   };
   for (std::size_t n = 0; n < knots.size(); ++n)
   {
     const double t0 = knots[n];
     while (next_event < events.size() && events[next_event].ev.time <= t0 + 1e-9)
-      apply(events[next_event++]);
+      if (!apply(events[next_event++]))
+        return problems;
     if (n + 1 == knots.size())
       break;
     const double t1 = knots[n + 1];
@@ -446,7 +463,8 @@ std::vector<std::vector<std::string>> checkPlans(const World& world, const std::
       cw.allow(x, y, false);
   }
   while (next_event < events.size())
-    apply(events[next_event++]);
+    if (!apply(events[next_event++]))
+      return problems;
   for (std::size_t i = 0; i < n_plans; ++i)
   {
     if (holder[i] >= 0)
