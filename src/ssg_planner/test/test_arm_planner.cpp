@@ -102,6 +102,34 @@ TEST_F(Planar3, PlansAroundAWallOverSeeds)
   EXPECT_GE(ok, 29);
 }
 
+// Simplification drops every waypoint that a free straight move passes by: without the
+// random shortcuts, no waypoint of a path around the wall reaches the one two after it
+// straight, and the path has no more waypoints than the planner's own.
+TEST_F(Planar3, SimplifiedPathsKeepNoWaypointAStraightMovePasses)
+{
+  ssg::ArmPlanner planner(world, arm);
+  const std::vector<double> start = {1.2, 0.0, 0.0}, goal = {-1.2, 0.0, 0.0};
+  std::size_t fewer = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ssg::PlanOptions o;
+    o.seed = seed;
+    o.shortcuts = 0;
+    const auto r = planner.plan(start, goal, o);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_GE(r.path.size(), 3u);  // the wall is in the way
+    for (std::size_t k = 0; k + 2 < r.path.size(); ++k)
+      EXPECT_FALSE(planner.straightFree(r.path[k], r.path[k + 2], o)) << "waypoint " << k + 1 << " is passed by";
+    o.simplify = false;
+    const auto raw = planner.plan(start, goal, o);
+    ASSERT_TRUE(raw.ok()) << raw.message;
+    EXPECT_LE(r.path.size(), raw.path.size());
+    fewer += r.path.size() < raw.path.size();
+  }
+  EXPECT_GT(fewer, 0u);
+}
+
 // Time parameterisation: through a gentle corner with room around it the motion blends
 // (sooner than stopping there, within the velocity and acceleration limits, and still
 // collision-free); where an obstacle leaves no room at the corner, it stops there, and

@@ -1167,7 +1167,7 @@ TEST(Manipulation, OverlappedLegsRunSoonerAndStaySound)
 
 TEST(Manipulation, OverlapWaitsWhereArmsWouldMeet)
 {
-  // The cereal of the three tables, seeds 2 to 4: the receiver would come to the
+  // The cereal of the three tables, seeds 1, 2 and 4: the receiver would come to the
   // handoff while the giver takes the cereal out of its clutter, but the space-time check
   // has it wait until the legs before it end. Started when its arm is free, the plan
   // replayed has the giver's arm, or the cereal it carries, touch the receiver waiting
@@ -1175,7 +1175,7 @@ TEST(Manipulation, OverlapWaitsWhereArmsWouldMeet)
   const ssg::World world = load("movo_three_tables");
   ssg::ManipulationPlanner planner(world);
   const auto& task = world.scene().tasks.at(1);
-  for (std::uint64_t seed = 2; seed <= 4; ++seed)
+  for (const std::uint64_t seed : {1, 2, 4})
   {
     SCOPED_TRACE("seed " + std::to_string(seed));
     ssg::ManipulationOptions o;

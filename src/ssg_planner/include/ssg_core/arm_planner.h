@@ -42,6 +42,8 @@ struct PlanOptions
   Planner planner = RRT_CONNECT;
   double time_limit = 1.0;           ///< [s]
   std::uint64_t seed = 1;            ///< seeds the sampler, the planner and the simplifier
+  /// Simplifies the planner's path: from each waypoint straight to the last later one it
+  /// reaches by a free move (the waypoints between dropped), then `shortcuts`.
   bool simplify = true;
   /// Shortcut attempts on the planner's path (OMPL's shortcutPath), stopping at the first
   /// that fails. Each new shortcut adds corners where the timing may stop, so more buys

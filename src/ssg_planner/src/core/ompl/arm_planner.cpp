@@ -261,6 +261,25 @@ private:
   StraightMove move_;
 };
 
+/// Drops the vertices of @p path that a straight move passes by: from each vertex in
+/// turn, straight to the last later one that it reaches by a free move. (The planner's
+/// trees leave detours that a few random shortcuts seldom all find, and each vertex is a
+/// corner where the timing may stop.) With @p ends_known, the move from the first vertex
+/// to the last is known not to be free.
+void skipVertices(const ob::SpaceInformation& si, og::PathGeometric& path, bool ends_known)
+{
+  auto& states = path.getStates();
+  for (std::size_t i = 0; i + 2 < states.size(); ++i)
+    for (std::size_t j = states.size() - (i == 0 && ends_known ? 2 : 1); j > i + 1; --j)
+      if (si.checkMotion(states[i], states[j]))
+      {
+        for (std::size_t k = i + 1; k < j; ++k)
+          si.freeState(states[k]);
+        states.erase(states.begin() + static_cast<std::ptrdiff_t>(i + 1), states.begin() + static_cast<std::ptrdiff_t>(j));
+        break;
+      }
+}
+
 /// Plans from @p start to @p goal in the joint space bounded by @p limits: a straight line
 /// when it is free (only that with @p straight_only), else RRTConnect (or RRT*, grown
 /// from the end with less clearance first) within the time left, then shortcutting.
@@ -366,7 +385,10 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     return false;
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
   if (o.simplify)
+  {
+    skipVertices(*si, *path, !from_goal);  // (the straight line was checked first)
     SeededSimplifier(si, seed).shortcutPath(*path, static_cast<unsigned>(std::max(0, o.shortcuts)), 1);
+  }
   for (std::size_t k = 0; k < path->getStateCount(); ++k)
   {
     const double* v = path->getState(static_cast<unsigned>(k))->as<ob::RealVectorStateSpace::StateType>()->values;
