@@ -225,6 +225,56 @@ TEST_F(Planar3, InverseKinematicsReachesPositions)
   EXPECT_FALSE(planner.ik(at(0.9, 0.0, 0), {1.0, 0, 0}, ik, q));  // beyond 0.75 m
 }
 
+// A continuous joint turns the short way: from 3.0 rad to a pose at -3.0 rad, IK gives
+// 3.283 (2 pi - 3.0), past pi, and the move is 0.283 rad, not 6 rad round the other way.
+TEST(ArmPlanner, ContinuousJointsTurnTheShortWay)
+{
+  const std::string urdf = R"(<?xml version="1.0"?>
+<robot name="spinner">
+  <link name="base_link"/>
+  <joint name="joint_1" type="continuous">
+    <parent link="base_link"/><child link="link_1"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit velocity="1.0" effort="10"/>
+  </joint>
+  <link name="link_1">
+    <collision><origin xyz="0.15 0 0" rpy="0 1.5707963 0"/><geometry><cylinder radius="0.02" length="0.3"/></geometry></collision>
+  </link>
+  <joint name="joint_2" type="revolute">
+    <parent link="link_1"/><child link="link_2"/>
+    <origin xyz="0.3 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2.5" upper="2.5" velocity="1.0" effort="10"/>
+  </joint>
+  <link name="link_2">
+    <collision><origin xyz="0.1 0 0" rpy="0 1.5707963 0"/><geometry><cylinder radius="0.02" length="0.2"/></geometry></collision>
+  </link>
+  <joint name="tool_joint" type="fixed">
+    <parent link="link_2"/><child link="tool_link"/><origin xyz="0.2 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="tool_link"/>
+</robot>)";
+  auto m = std::make_shared<ssg::RobotModel>(urdf);
+  ssg::CollisionWorld world;
+  world.addRobot("s", m, at(0, 0, 0), {}, {{"s/arm", std::make_shared<ssg::ArmModel>(m->arm("base_link", "tool_link"))}});
+  const int arm = world.arm("s/arm");
+  ASSERT_TRUE(world.armModel(arm).limits()[0].continuous);
+  ssg::ArmPlanner planner(world, arm);
+  const std::vector<double> reference{3.0, 0.5};
+  world.setConfiguration(arm, {-3.0, 0.5});
+  const Eigen::Isometry3d goal = world.toolPose(arm, world.configuration(arm));
+  world.setConfiguration(arm, reference);
+  ssg::IkOptions ik;
+  ik.orientation = false;
+  std::vector<double> q;
+  ASSERT_TRUE(planner.ik(goal, reference, ik, q));
+  EXPECT_NEAR(q[0], 2 * M_PI - 3.0, 1e-3);
+  EXPECT_NEAR(q[1], 0.5, 1e-3);
+  const auto r = planner.planToPose(reference, goal, ssg::PlanOptions(), ik);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LT(std::abs(r.path.back()[0] - reference[0]), 0.3);
+  expectSound(world, arm, r.trajectory, reference, r.path.back());
+}
+
 TEST_F(Planar3, InverseKinematicsWeighsWhereTheArmGoesNext)
 {
   ssg::ArmPlanner planner(world, arm);

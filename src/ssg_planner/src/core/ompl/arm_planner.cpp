@@ -554,8 +554,8 @@ bool ArmPlanner::ik(const std::vector<Eigen::Isometry3d>& goals, const std::vect
         while (v < l.lower && v + 2 * M_PI <= l.upper)
           v += 2 * M_PI;
       }
-      else
-        v = std::remainder(v, 2 * M_PI);
+      else  // continuous: the turn nearest the reference, not the long way round
+        v = reference[j] + std::remainder(v - reference[j], 2 * M_PI);
     }
     if (!model.withinLimits(q, 1e-9))
       return false;
