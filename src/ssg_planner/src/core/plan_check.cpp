@@ -341,15 +341,15 @@ std::vector<std::vector<std::string>> checkPlans(const World& world, const std::
     const TaskPlan& plan = plans[i];
     const GraspEvent& ev = e.ev;
     const int ca = replay.collisionArm(static_cast<std::size_t>(ev.arm));
-    Obstacle held;
-    if (ev.kind == GraspEvent::GRASP && cw.heldObject(ca, held))
-    {
-      problems[i].push_back(world.arms()[static_cast<std::size_t>(ev.arm)].id + " takes " + plan.object + " at t " +
-                            fixed(ev.time) + " s while it holds " + held.id);
-      return false;
-    }
     if (ev.kind == GraspEvent::GRASP)
     {
+      Obstacle held;
+      if (cw.heldObject(ca, held))
+      {
+        problems[i].push_back(world.arms()[static_cast<std::size_t>(ev.arm)].id + " takes " + plan.object +
+                              " at t " + fixed(ev.time) + " s while it holds " + held.id);
+        return false;
+      }
       const Eigen::Isometry3d object_pose =
           holder[i] >= 0 ? cw.toolPose(replay.collisionArm(static_cast<std::size_t>(holder[i])),
                                        cw.configuration(replay.collisionArm(static_cast<std::size_t>(holder[i])))) *
