@@ -41,11 +41,14 @@ add_library(ssg_core
   src/core/geometry.cpp
   src/core/graph.cpp
   src/core/manipulation.cpp
+  src/core/manipulation_task.cpp
   src/core/meet_point_solver.cpp
   src/core/plan_check.cpp
+  src/core/plan_json.cpp
   src/core/reach.cpp
   src/core/report.cpp
   src/core/robot_model.cpp
+  src/core/schedule.cpp
   src/core/scene.cpp
   src/core/sequence.cpp
   src/core/voxel_field.cpp

@@ -175,6 +175,7 @@ public:
   const World& world() const { return world_; }
 
 private:
+  class Task;  // one plan along one sequence (manipulation_task.cpp)
   /// plan() along the shortest sequence @p without, naming in @p blocked what failed
   /// that another sequence may avoid (the arm that could not pick or place, the handoff).
   TaskPlan planAlong(const std::string& object, const Eigen::Isometry3d& goal, const ManipulationOptions& options,
@@ -224,7 +225,7 @@ struct Schedule
 /// theirs, nor their objects where they are then (where they were found, until taken;
 /// where they were put down, after), nor theirs its object; else it starts when they
 /// have all ended. The check (the one
-/// ManipulationOptions::overlap uses; see manipulation.cpp) takes spans of at most @p dt
+/// ManipulationOptions::overlap uses; see schedule.cpp) takes spans of at most @p dt
 /// [s], halved where the parts' distance and how far they may move need it. Failed
 /// plans are skipped (offset 0, not concurrent).
 Schedule scheduleTasks(ManipulationPlanner& planner, const std::vector<TaskPlan>& plans, double dt = 0.1);
