@@ -868,10 +868,10 @@ bool ManipulationPlanner::Task::handoff(std::size_t k)
   const Handoff h = sampled ? sampleHandoff(cw_, ca, cb, ho, opt_.sampled_handoffs, 10000)
                             : solveHandoff(cw_, ca, cb, candidates, ho, straight);
   t_meet_ += ms(tm, Clock::now());
-  const std::pair<int, int> handoff(static_cast<int>(a), static_cast<int>(b));
+  const std::pair<int, int> giver_receiver(static_cast<int>(a), static_cast<int>(b));
   if (!h.ok)
   {
-    blocked_.handoffs.push_back(handoff);
+    blocked_.handoffs.push_back(giver_receiver);
     return fail(TaskCode::NO_MEET_POINT, "no feasible handoff between " + world_.arms()[a].id + " and " +
                                              world_.arms()[b].id + " (" + h.why() + ")");
   }
@@ -954,7 +954,7 @@ bool ManipulationPlanner::Task::handoff(std::size_t k)
   }
   if (!chosen)
   {
-    blocked_.handoffs.push_back(handoff);
+    blocked_.handoffs.push_back(giver_receiver);
     return fail(code, failure + " (" + std::to_string(h.solutions.size()) + " handoffs tried)");
   }
   const HandoffSolution& hs = *chosen;
