@@ -2,8 +2,9 @@
 # Benchmarks: the D-SSG core (full build and single-base update, N = 10 .. 10 000 arms),
 # then the handoff planner on the thesis scenes, on rows of 2 to 8 planar arms and on
 # fenced rows of 2 to 8 FANUC arms, SSG and the centralised baseline (certified and,
-# but on the fenced rows, discrete motion checks; and with the handoffs drawn, not the
-# graph's: centralized-sampled) side by side, and SSG with legs at the same time where
+# but on the fenced rows, discrete motion checks and as OMPL sets it up by default:
+# centralized-plain; and with the handoffs drawn, not the graph's: centralized-sampled)
+# side by side, and SSG with legs at the same time where
 # that is safe (ssg-overlap); the scenes again with their
 # obstacles as 2 cm octree voxels; the fenced rows again at 0.5 s and 0.1 s per motion
 # (success when planning time is short, as for replanning).
@@ -20,7 +21,7 @@ rosrun ssg_planner bench_graph | tee out/bench_graph.md
 echo
 echo "## Handoff planning ($seeds seeds per scene, $chain_seeds per chain, one planning thread)"
 rosrun ssg_planner bench_plan --seeds "$seeds" --chains 8 --fenced-rows 8 --chain-seeds "$chain_seeds" \
-  --discrete --sampled 1 --overlap --voxels 0.02 --fenced-time-limits 0.5,0.1 --robots-dir "$SSG_TOP/config/robots" --csv out/bench_plan.csv \
+  --discrete --plain --sampled 1 --overlap --voxels 0.02 --fenced-time-limits 0.5,0.1 --robots-dir "$SSG_TOP/config/robots" --csv out/bench_plan.csv \
   config/scenes/movo_two_tables.yaml config/scenes/movo_three_tables.yaml config/scenes/planar_3arm.yaml \
   config/scenes/planar_4arm.yaml config/scenes/planar_6arm.yaml config/scenes/planar_parallel.yaml \
   config/scenes/grocery_four_arms.yaml \

@@ -14,7 +14,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 FAMILIES = (("chain_", "planar 3-DOF arms in a row, free space"),
             ("fenced_row_", "FANUC arms in a row, fenced, handing through windows"))
-PLANNERS = (("ssg", "o-"), ("centralized", "s--"), ("centralized-discrete", "^:"), ("centralized-sampled", "d-."))
+PLANNERS = (("ssg", "o-"), ("centralized", "s--"), ("centralized-discrete", "^:"), ("centralized-plain", "v:"),
+            ("centralized-sampled", "d-."))
 FENCED = "fenced_row_"
 
 
@@ -39,7 +40,7 @@ def success_panel(ax, rows, limits):
     # Colour and marker by planner, line and marker size by time limit (largest first), so
     # that lines which coincide still show their markers nested.
     colours = {"ssg": "tab:blue", "centralized": "tab:orange", "centralized-discrete": "tab:green",
-               "centralized-sampled": "tab:red"}
+               "centralized-plain": "tab:purple", "centralized-sampled": "tab:red"}
     lines = ("-", "--", ":", "-.")
     for planner, style in PLANNERS:
         for k, limit in enumerate(limits):

@@ -5,15 +5,17 @@
 // sequence's arms, giver and receiver moving to each handoff together; the same
 // certified motion checks as SSG) runs side by side on the same seeds; with --discrete
 // also the same baseline with OMPL's discrete motion checks (every 0.005 rad), as it
-// is usually set up; with --sampled K also the certified baseline with handoffs it draws
+// is usually set up; with --plain also the baseline as OMPL sets it up by default
+// (discrete checks, no straight line tried first, OMPL's range and PathSimplifier:
+// PlanOptions::ompl_defaults); with --sampled K also the certified baseline with handoffs it draws
 // itself (sampleHandoff, the least travel of K), not the graph's. Rows of arms, object
 // at one end, goal at the other: --chains MAX, 2..MAX planar 3-DOF arms (links 0.3 0.3
 // 0.15 m, 0.9 m apart, free space);
 // --fenced-rows MAX, 2..MAX FANUC LR Mate 200iC on pedestals 1.1 m apart, facing in
 // turn, with a fence between neighbours and a 0.5 x 0.5 m window in it to hand through
-// (the discrete baseline is left out there: it takes minutes).
+// (the discrete and plain baselines are left out there: they take minutes).
 // Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX] [--fenced-rows MAX]
-//                   [--chain-seeds N] [--robots-dir DIR] [--csv OUT.csv] [--legs] [--discrete]
+//                   [--chain-seeds N] [--robots-dir DIR] [--csv OUT.csv] [--legs] [--discrete] [--plain]
 //                   [--voxels RES] [--fenced-time-limits T1,T2,...] [--sampled K] [--overlap]
 //                   SCENE.yaml...
 // --fenced-time-limits: the fenced rows again at each of these time limits per motion
@@ -72,9 +74,19 @@ struct Tuning
   bool rrt_star = false;
 } tuning;
 
+/// How the motions are checked and searched: as tuned (certified checks), with OMPL's
+/// discrete checks, or all as OMPL sets it up by default (PlanOptions::ompl_defaults,
+/// discrete checks).
+enum Setup
+{
+  TUNED,
+  DISCRETE,
+  PLAIN
+};
+
 /// With @p voxels > 0, the scene's obstacles as voxels of that size.
 Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool centralized,
-          bool discrete = false, double voxels = 0.0, int sampled = 0, bool overlap = false)
+          Setup setup = TUNED, double voxels = 0.0, int sampled = 0, bool overlap = false)
 {
   ssg::ManipulationPlanner planner(world);
   if (voxels > 0.0)
@@ -89,7 +101,8 @@ Stats run(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double 
     o.centralized = centralized;
     o.sampled_handoffs = sampled;
     o.overlap = overlap;
-    o.motion.swept_checks = !discrete;
+    o.motion.swept_checks = setup == TUNED;
+    o.motion.ompl_defaults = setup == PLAIN;
     if (tuning.clearance_cap > 0.0)
       o.motion.clearance_cap = tuning.clearance_cap;
     if (tuning.range > 0.0)
@@ -241,26 +254,30 @@ void breakdown(const std::string& scene, const std::string& task, const Stats& s
 }
 
 /// The baselines' rows of one task: the certified one, the discrete one with
-/// @p discrete, the sampled one with @p sampled > 0.
+/// @p discrete, the plain one with @p plain, the sampled one with @p sampled > 0.
 void baselineRows(const ssg::World& world, const ssg::TaskSpec& task, int seeds, double time_limit, bool discrete,
-                  int sampled, std::FILE* csv, int arms)
+                  bool plain, int sampled, std::FILE* csv, int arms)
 {
   const std::string& scene = world.scene().name;
   row(scene, task.name, "centralized", run(world, task, seeds, time_limit, true), csv, arms, time_limit);
   if (discrete)
-    row(scene, task.name, "centralized-discrete", run(world, task, seeds, time_limit, true, true), csv, arms,
+    row(scene, task.name, "centralized-discrete", run(world, task, seeds, time_limit, true, DISCRETE), csv, arms,
+        time_limit);
+  if (plain)
+    row(scene, task.name, "centralized-plain", run(world, task, seeds, time_limit, true, PLAIN), csv, arms,
         time_limit);
   if (sampled > 0)
-    row(scene, task.name, "centralized-sampled", run(world, task, seeds, time_limit, true, false, 0.0, sampled), csv,
+    row(scene, task.name, "centralized-sampled", run(world, task, seeds, time_limit, true, TUNED, 0.0, sampled), csv,
         arms, time_limit);
 }
 
 /// Rows of 2..@p max arms made by @p scene (n -> scene text), written to a temporary
-/// directory: SSG and the baseline on each (the discrete baseline with @p discrete, the
-/// sampled one with @p sampled > 0, SSG with overlapped legs with @p overlap).
+/// directory: SSG and the baseline on each (the discrete and plain baselines with
+/// @p discrete and @p plain, the sampled one with @p sampled > 0, SSG with overlapped
+/// legs with @p overlap).
 void rows(const std::string& family, const std::function<std::string(int)>& scene, int max, int seeds,
-          double time_limit, bool baseline, bool discrete, int sampled, bool overlap, const std::string& robots_dir,
-          std::FILE* csv)
+          double time_limit, bool baseline, bool discrete, bool plain, int sampled, bool overlap,
+          const std::string& robots_dir, std::FILE* csv)
 {
   const auto dir = std::filesystem::temp_directory_path() / "ssg_bench_rows";
   std::filesystem::create_directories(dir);
@@ -274,10 +291,10 @@ void rows(const std::string& family, const std::function<std::string(int)>& scen
     const auto& task = world.scene().tasks.at(0);
     row(world.scene().name, task.name, "ssg", run(world, task, seeds, time_limit, false), csv, n, time_limit);
     if (overlap)
-      row(world.scene().name, task.name, "ssg-overlap", run(world, task, seeds, time_limit, false, false, 0.0, 0, true),
+      row(world.scene().name, task.name, "ssg-overlap", run(world, task, seeds, time_limit, false, TUNED, 0.0, 0, true),
           csv, n, time_limit);
     if (baseline)
-      baselineRows(world, task, seeds, time_limit, discrete, sampled, csv, n);
+      baselineRows(world, task, seeds, time_limit, discrete, plain, sampled, csv, n);
   }
 }
 }  // namespace
@@ -300,7 +317,7 @@ int main(int argc, char** argv)
 int benchMain(int argc, char** argv)
 {
   int seeds = 50, chains = 0, fenced_rows = 0, chain_seeds = 10, sampled = 0;
-  bool legs = false, baseline = true, discrete = false, overlap = false;
+  bool legs = false, baseline = true, discrete = false, plain = false, overlap = false;
   double time_limit = 5.0, voxels = 0.0;
   std::vector<double> fenced_time_limits;
   std::string robots_dir, csv_path;
@@ -328,6 +345,8 @@ int benchMain(int argc, char** argv)
       baseline = false;
     else if (a == "--discrete")
       discrete = true;
+    else if (a == "--plain")
+      plain = true;
     else if (a == "--sampled" && i + 1 < argc)
       sampled = std::stoi(argv[++i]);
     else if (a == "--cap" && i + 1 < argc)
@@ -368,34 +387,34 @@ int benchMain(int argc, char** argv)
       row(world.scene().name, task.name, "ssg", st, csv, arms, time_limit);
       if (overlap)
         row(world.scene().name, task.name, "ssg-overlap",
-            run(world, task, seeds, time_limit, false, false, 0.0, 0, true), csv, arms, time_limit);
+            run(world, task, seeds, time_limit, false, TUNED, 0.0, 0, true), csv, arms, time_limit);
       if (baseline)
-        baselineRows(world, task, seeds, time_limit, discrete, sampled, csv, arms);
+        baselineRows(world, task, seeds, time_limit, discrete, plain, sampled, csv, arms);
       if (legs)
         breakdown(world.scene().name, task.name, st);
       if (voxels > 0.0 && !world.graph().obstacles().empty())
       {
         char name[128];
         std::snprintf(name, sizeof name, "%s (voxels %.0f mm)", world.scene().name.c_str(), 1e3 * voxels);
-        const Stats vs = run(world, task, seeds, time_limit, false, false, voxels);
+        const Stats vs = run(world, task, seeds, time_limit, false, TUNED, voxels);
         row(name, task.name, "ssg", vs, csv, arms, time_limit);
         if (baseline)
-          row(name, task.name, "centralized", run(world, task, seeds, time_limit, true, false, voxels), csv, arms,
+          row(name, task.name, "centralized", run(world, task, seeds, time_limit, true, TUNED, voxels), csv, arms,
               time_limit);
         if (legs)
           breakdown(name, task.name, vs);
       }
     }
   }
-  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, sampled, false, robots_dir,
-       csv);
-  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, sampled,
+  rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, plain, sampled, false,
+       robots_dir, csv);
+  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, false, sampled,
        overlap, robots_dir, csv);
   for (double t : fenced_time_limits)
   {
     std::printf("\n");
     header(t);
-    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, sampled, false,
+    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, false, sampled, false,
          robots_dir, csv);
   }
   if (!scenes.empty())

@@ -130,6 +130,29 @@ TEST_F(Planar3, SimplifiedPathsKeepNoWaypointAStraightMovePasses)
   EXPECT_GT(fewer, 0u);
 }
 
+// The benchmark's plain baseline: the search as OMPL sets it up by default (no straight
+// line first, OMPL's range and simplifier, discrete checks) still plans sound paths, and
+// a move asked to be straight is still checked as one.
+TEST_F(Planar3, OmplDefaultsPlanSoundPathsAndStillCheckStraightMoves)
+{
+  ssg::ArmPlanner planner(world, arm);
+  ssg::PlanOptions o;
+  o.ompl_defaults = true;
+  o.swept_checks = false;
+  const std::vector<double> start = {1.2, 0.0, 0.0}, goal = {-1.2, 0.0, 0.0};
+  EXPECT_FALSE(planner.straightFree(start, goal, o));  // the wall is in the way
+  EXPECT_TRUE(planner.straightFree(start, {1.0, 0.1, 0.0}, o));
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+  {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    o.seed = seed;
+    const auto r = planner.plan(start, goal, o);
+    ASSERT_TRUE(r.ok()) << r.message;
+    ASSERT_GE(r.path.size(), 3u);
+    expectSound(world, arm, r.trajectory, start, goal);
+  }
+}
+
 // Time parameterisation: through a gentle corner with room around it the motion blends
 // (sooner than stopping there, within the velocity and acceleration limits, and still
 // collision-free); where an obstacle leaves no room at the corner, it stops there, and

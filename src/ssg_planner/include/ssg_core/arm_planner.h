@@ -61,6 +61,12 @@ struct PlanOptions
   bool swept_checks = true;
   double clearance_cap = 0.1;        ///< clearance computed up to this much [m]
   double range = 1.5;                ///< the planner's longest tree edge [rad]; 0: OMPL's default
+  /// The search as OMPL sets it up by default, for the benchmark's plain baseline: no
+  /// straight line tried first (but where only a straight move is asked for), OMPL's
+  /// default range (`range` unused), and OMPL's PathSimplifier::simplify in the time left
+  /// (in place of `simplify`). With swept_checks false, what an OMPL user gets out of
+  /// the box, on our collision checks.
+  bool ompl_defaults = false;
   double acceleration = 1.0;         ///< joint acceleration limit [rad/s^2]
   double sample_period = 0.05;       ///< time between trajectory points [s]
   /// When set, polled while the planner searches (and by ManipulationPlanner between

@@ -290,7 +290,8 @@ void skipVertices(const ob::SpaceInformation& si, og::PathGeometric& path, bool 
 
 /// Plans from @p start to @p goal in the joint space bounded by @p limits: a straight line
 /// when it is free (only that with @p straight_only), else RRTConnect (or RRT*, grown
-/// from the end with less clearance first) within the time left, then shortcutting.
+/// from the end with less clearance first) within the time left, then shortcutting
+/// (with PlanOptions::ompl_defaults, the search and OMPL's simplifier alone).
 /// States are checked with @p valid; motions with @p certificate (see
 /// SweptMotionValidator), or every `resolution` rad when the options say so.
 /// @return false when no path was found in time.
@@ -302,7 +303,8 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
   const std::size_t n = limits.size();
   path_out.clear();
   // A straight line is the best path when it is free (checked before any OMPL set-up).
-  if (o.swept_checks)
+  const bool straight_first = straight_only || !o.ompl_defaults;
+  if (o.swept_checks && straight_first)
   {
     if (StraightMove(certificate, n, o.resolution, o.clearance_cap).free(start.data(), goal.data()))
     {
@@ -345,7 +347,7 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     s[j] = start[j];
     g[j] = goal[j];
   }
-  if (!o.swept_checks && si->checkMotion(s.get(), g.get()))
+  if (!o.swept_checks && straight_first && si->checkMotion(s.get(), g.get()))
   {
     path_out = {start, goal};
     return true;
@@ -377,7 +379,7 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
     else
       planner = std::make_shared<Seeded<og::RRTConnect>>(si, seed);
     planner->setProblemDefinition(pdef);
-    if (o.range > 0.0)
+    if (o.range > 0.0 && !o.ompl_defaults)
       planner->params().setParam("range", std::to_string(o.range));
     planner->setup();
     // (RRT*'s first try gives up at half time only when it has no path by then.)
@@ -392,7 +394,9 @@ bool solveJointSpace(const std::vector<JointLimits>& limits,
   if (!solved)
     return false;
   auto* path = pdef->getSolutionPath()->as<og::PathGeometric>();
-  if (o.simplify)
+  if (o.ompl_defaults)
+    SeededSimplifier(si, seed).simplify(*path, std::max(0.0, o.time_limit - elapsed()));
+  else if (o.simplify)
   {
     skipVertices(*si, *path, !from_goal);  // (the straight line was checked first)
     SeededSimplifier(si, seed).shortcutPath(*path, static_cast<unsigned>(std::max(0, o.shortcuts)), 1);
