@@ -16,6 +16,9 @@ FAMILIES = (("chain_", "planar 3-DOF arms in a row, free space"),
             ("fenced_row_", "FANUC arms in a row, fenced, handing through windows"))
 PLANNERS = (("ssg", "o-"), ("centralized", "s--"), ("centralized-discrete", "^:"), ("centralized-plain", "v:"),
             ("centralized-sampled", "d-."))
+# One colour per planner in every panel.
+COLOURS = {"ssg": "tab:blue", "centralized": "tab:orange", "centralized-discrete": "tab:green",
+           "centralized-plain": "tab:purple", "centralized-sampled": "tab:red"}
 FENCED = "fenced_row_"
 
 
@@ -25,7 +28,7 @@ def time_panel(ax, label, rows):
                      for r in rows if r["planner"] == planner)
         if not pts:
             continue
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], style, label=planner)
+        ax.plot([p[0] for p in pts], [p[1] for p in pts], style, color=COLOURS[planner], label=planner)
         for n, t, ok in pts:
             if ok < 1.0:
                 ax.annotate(f"{ok:.0%}", (n, t), textcoords="offset points", xytext=(4, 4), fontsize=8)
@@ -39,8 +42,6 @@ def time_panel(ax, label, rows):
 def success_panel(ax, rows, limits):
     # Colour and marker by planner, line and marker size by time limit (largest first), so
     # that lines which coincide still show their markers nested.
-    colours = {"ssg": "tab:blue", "centralized": "tab:orange", "centralized-discrete": "tab:green",
-               "centralized-plain": "tab:purple", "centralized-sampled": "tab:red"}
     lines = ("-", "--", ":", "-.")
     for planner, style in PLANNERS:
         for k, limit in enumerate(limits):
@@ -48,7 +49,7 @@ def success_panel(ax, rows, limits):
                          for r in rows if r["planner"] == planner and float(r["time_limit_s"]) == limit)
             if pts:
                 ax.plot([p[0] for p in pts], [p[1] for p in pts], marker=style[0], linestyle=lines[k % len(lines)],
-                        markersize=max(3, 10 - 3 * k), color=colours[planner], label=f"{planner}, {limit:g} s per motion")
+                        markersize=max(3, 10 - 3 * k), color=COLOURS[planner], label=f"{planner}, {limit:g} s per motion")
     ax.set_ylim(-5, 105)
     ax.set_xlabel("fenced FANUC rows: number of arms")
     ax.set_ylabel("success [%]")

@@ -107,7 +107,7 @@ namespace
 /// `resolution` rad there, as OMPL's discrete validator does. The move is walked from
 /// both ends, after plain tests at its middle and quarters (most moves that fail, fail
 /// there), the end with the shorter step first: that end is the nearer to something,
-/// where a collision is likelier (2 to 5 % fewer instructions than ends in turn).
+/// where a collision is likelier (1.6 to 5.3 % fewer instructions than ends in turn).
 class StraightMove
 {
 public:
