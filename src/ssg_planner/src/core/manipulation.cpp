@@ -4,20 +4,11 @@
 #include "ssg_core/manipulation.h"
 
 #include <algorithm>
-#include <chrono>
+
+#include "stopwatch.h"
 
 namespace ssg
 {
-namespace
-{
-using Clock = std::chrono::steady_clock;
-
-double ms(Clock::time_point a, Clock::time_point b)
-{
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-}  // namespace
-
 TaskCode taskCode(PlanCode c)
 {
   switch (c)

@@ -6,21 +6,15 @@
 #include "ssg_core/manipulation.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
+
+#include "stopwatch.h"
 
 namespace ssg
 {
 namespace
 {
-using Clock = std::chrono::steady_clock;
-
-double ms(Clock::time_point a, Clock::time_point b)
-{
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-
 /// Length of a shape along its z axis [m].
 double axialLength(const Shape& s)
 {

@@ -1,8 +1,9 @@
 #include "ssg_core/world.h"
 
 #include <algorithm>
-#include <chrono>
 #include <map>
+
+#include "stopwatch.h"
 
 namespace ssg
 {
@@ -171,10 +172,10 @@ World World::load(const std::string& scene_file, const WorldOptions& options)
   w.obstacles_ = s.obstacles();
   for (const auto& o : s.objects)
     w.object_poses_[o.name] = o.pose;
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   w.graph_.setObstacles(w.obstacles_);
   w.graph_.build();
-  w.graph_build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  w.graph_build_ms_ = ms(t0, Clock::now());
   return w;
 }
 }  // namespace ssg
