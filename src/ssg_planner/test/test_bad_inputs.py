@@ -10,7 +10,6 @@ import math
 import random
 import unittest
 
-import actionlib
 import rosnode
 import rospy
 import rostest
@@ -90,8 +89,7 @@ class TestBadInputs(unittest.TestCase):
 
     def test_every_input_is_answered_and_every_node_stays_up(self):
         one = connect(self)
-        many = actionlib.SimpleActionClient("plan_transfers", PlanTransfersAction)
-        self.assertTrue(many.wait_for_server(rospy.Duration(60)), "no server plan_transfers")
+        many = connect(self, "plan_transfers", PlanTransfersAction)
         obstacles = rospy.Publisher("obstacles", ObstacleArray, queue_size=10)
         rospy.wait_for_service("get_arm_sequence", timeout=60.0)
         rospy.wait_for_service("/r1/arm/plan_arm_motion", timeout=60.0)

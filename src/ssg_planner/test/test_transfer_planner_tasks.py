@@ -8,13 +8,12 @@ on serving."""
 import math
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from ssg_msgs.msg import (PlanTransfersAction, PlanTransfersActionFeedback, PlanTransfersGoal, ResultCode,
                           TransferTask)
-from transfer_goals import check_file, plan_file, transfer_goal, wait_done, wait_until
+from transfer_goals import check_file, connect, plan_file, transfer_goal, wait_done, wait_until
 
 O1_START, O1_GOAL = (-0.2, 0.8, 0.0), (0.6, 0.8, 0.0)  # the scene's o1, and its task's goal
 O2_GOAL = (0.6, -0.15, 0.0)
@@ -41,8 +40,7 @@ class TestTransferPlannerTasks(unittest.TestCase):
         rospy.init_node("test_transfer_planner_tasks")
 
     def run_goal(self, g, timeout=90.0):
-        c = actionlib.SimpleActionClient("plan_transfers", PlanTransfersAction)
-        self.assertTrue(c.wait_for_server(rospy.Duration(60)), "no server plan_transfers")
+        c = connect(self, "plan_transfers", PlanTransfersAction)
         c.send_goal(g)
         self.assertTrue(wait_done(c, timeout), "no result")
         return c.get_state(), c.get_result()
@@ -74,8 +72,7 @@ class TestTransferPlannerTasks(unittest.TestCase):
         stages = []
         rospy.Subscriber("plan_transfers/feedback", PlanTransfersActionFeedback, lambda m: stages.append(m))
         rospy.sleep(0.5)
-        c = actionlib.SimpleActionClient("plan_transfers", PlanTransfersAction)
-        self.assertTrue(c.wait_for_server(rospy.Duration(60)), "no server plan_transfers")
+        c = connect(self, "plan_transfers", PlanTransfersAction)
         ours = []
         deadline = rospy.Time.now() + rospy.Duration(30)
         while not ours and rospy.Time.now() < deadline:  # until the subscription is connected

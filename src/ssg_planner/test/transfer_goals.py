@@ -29,9 +29,9 @@ def transfer_goal(obj, xyz, planner="", seed=0, time_limit=2.0, overlap=False):
     return g
 
 
-def connect(test, action="plan_transfer"):
-    """A SimpleActionClient of the PlanTransfer server `action`, once that is there."""
-    client = actionlib.SimpleActionClient(action, PlanTransferAction)
+def connect(test, action="plan_transfer", action_type=PlanTransferAction):
+    """A SimpleActionClient of the server `action` (of `action_type`), once that is there."""
+    client = actionlib.SimpleActionClient(action, action_type)
     test.assertTrue(client.wait_for_server(rospy.Duration(60)), "no server " + action)
     return client
 
