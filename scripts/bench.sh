@@ -7,9 +7,11 @@
 # side by side, and SSG with legs at the same time where
 # that is safe (ssg-overlap); the scenes again with their
 # obstacles as 2 cm octree voxels; the fenced rows again at 0.5 s and 0.1 s per motion
-# (success when planning time is short, as for replanning).
-# Writes out/bench_graph.md, out/bench_plan.md, out/bench_plan.csv and
-# out/bench_plan.png.  SEEDS (50) and CHAIN_SEEDS (10) set the runs.
+# (success when planning time is short, as for replanning), at 0.1 s with the plain
+# baseline too.
+# Then the simulator: physics steps per second on the thesis scenes.
+# Writes out/bench_graph.md, out/bench_plan.md, out/bench_plan.csv,
+# out/bench_plan.png and out/bench_sim.md.  SEEDS (50) and CHAIN_SEEDS (10) set the runs.
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
 cd "$SSG_TOP"
@@ -21,9 +23,13 @@ rosrun ssg_planner bench_graph | tee out/bench_graph.md
 echo
 echo "## Handoff planning ($seeds seeds per scene, $chain_seeds per chain, one planning thread)"
 rosrun ssg_planner bench_plan --seeds "$seeds" --chains 8 --fenced-rows 8 --chain-seeds "$chain_seeds" \
-  --discrete --plain --sampled 1 --overlap --voxels 0.02 --fenced-time-limits 0.5,0.1 --robots-dir "$SSG_TOP/config/robots" --csv out/bench_plan.csv \
+  --discrete --plain --sampled 1 --overlap --voxels 0.02 --fenced-time-limits 0.5,0.1 --fenced-plain 0.1 --robots-dir "$SSG_TOP/config/robots" --csv out/bench_plan.csv \
   config/scenes/movo_two_tables.yaml config/scenes/movo_three_tables.yaml config/scenes/planar_3arm.yaml \
   config/scenes/planar_4arm.yaml config/scenes/planar_6arm.yaml config/scenes/planar_parallel.yaml \
   config/scenes/grocery_four_arms.yaml \
   | tee out/bench_plan.md
 /usr/bin/python3 scripts/plot_bench.py out/bench_plan.csv out/bench_plan.png
+echo
+echo "## Simulator"
+rosrun ssg_sim bench_sim config/scenes/movo_two_tables.yaml config/scenes/movo_three_tables.yaml \
+  config/scenes/grocery_four_arms.yaml | tee out/bench_sim.md

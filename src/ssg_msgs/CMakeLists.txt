@@ -7,6 +7,7 @@ find_package(catkin REQUIRED COMPONENTS actionlib_msgs geometry_msgs message_gen
 add_message_files(FILES
   ArmNode.msg
   ArmSequence.msg
+  BodyStates.msg
   HeldObject.msg
   ManipulationLeg.msg
   ManipulationPlan.msg
@@ -19,10 +20,13 @@ add_message_files(FILES
   TransferTask.msg
 )
 add_service_files(FILES
+  Disturb.srv
   GetArmSequence.srv
   PlanArmMotion.srv
 )
 add_action_files(FILES
+  FollowJointTrajectory.action
+  Gripper.action
   PlanTransfer.action
   PlanTransfers.action
 )

@@ -22,7 +22,7 @@ find_package(NLopt REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ssg_core
+  LIBRARIES ssg_core ssg_ros
   CATKIN_DEPENDS actionlib geometry_msgs kdl_parser roscpp sensor_msgs shape_msgs ssg_msgs std_msgs tf2 tf2_ros
     trajectory_msgs
     visualization_msgs

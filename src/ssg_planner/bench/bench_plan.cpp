@@ -13,13 +13,17 @@
 // 0.15 m, 0.9 m apart, free space);
 // --fenced-rows MAX, 2..MAX FANUC LR Mate 200iC on pedestals 1.1 m apart, facing in
 // turn, with a fence between neighbours and a 0.5 x 0.5 m window in it to hand through
-// (the discrete and plain baselines are left out there: they take minutes).
+// (the discrete baseline is left out there, and the plain one but at the time limits
+// given with --fenced-plain: they take minutes).
 // Usage: bench_plan [--seeds N] [--time-limit T] [--chains MAX] [--fenced-rows MAX]
 //                   [--chain-seeds N] [--robots-dir DIR] [--csv OUT.csv] [--legs] [--discrete] [--plain]
-//                   [--voxels RES] [--fenced-time-limits T1,T2,...] [--sampled K] [--overlap]
+//                   [--voxels RES] [--fenced-time-limits T1,T2,...] [--fenced-plain T1,...] [--sampled K]
+//                   [--overlap]
 //                   SCENE.yaml...
 // --fenced-time-limits: the fenced rows again at each of these time limits per motion
 // (success when planning time is short, as for replanning), each in its own table.
+// --fenced-plain: the plain baseline on the fenced rows too, at these of their time limits
+// (a 5 s limit takes it about 15 minutes; 0.1 s about 2).
 // --overlap: each scene task and each fenced row (at --time-limit) again with
 // ManipulationOptions::overlap (ssg-overlap): legs at the same time where the space-time
 // check shows it safe. (The planar arms' legs cannot overlap: the chains are left out.)
@@ -319,7 +323,7 @@ int benchMain(int argc, char** argv)
   int seeds = 50, chains = 0, fenced_rows = 0, chain_seeds = 10, sampled = 0;
   bool legs = false, baseline = true, discrete = false, plain = false, overlap = false;
   double time_limit = 5.0, voxels = 0.0;
-  std::vector<double> fenced_time_limits;
+  std::vector<double> fenced_time_limits, fenced_plain;
   std::string robots_dir, csv_path;
   std::vector<std::string> scenes;
   for (int i = 1; i < argc; ++i)
@@ -347,6 +351,12 @@ int benchMain(int argc, char** argv)
       discrete = true;
     else if (a == "--plain")
       plain = true;
+    else if (a == "--fenced-plain" && i + 1 < argc)
+    {
+      std::stringstream list(argv[++i]);
+      for (std::string t; std::getline(list, t, ',');)
+        fenced_plain.push_back(std::stod(t));
+    }
     else if (a == "--sampled" && i + 1 < argc)
       sampled = std::stoi(argv[++i]);
     else if (a == "--cap" && i + 1 < argc)
@@ -408,14 +418,17 @@ int benchMain(int argc, char** argv)
   }
   rows("chain", ssg_bench::chainScene, chains, chain_seeds, time_limit, baseline, discrete, plain, sampled, false,
        robots_dir, csv);
-  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false, false, sampled,
-       overlap, robots_dir, csv);
+  auto plainAt = [&](double t) {
+    return std::find(fenced_plain.begin(), fenced_plain.end(), t) != fenced_plain.end();
+  };
+  rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, time_limit, baseline, false,
+       plainAt(time_limit), sampled, overlap, robots_dir, csv);
   for (double t : fenced_time_limits)
   {
     std::printf("\n");
     header(t);
-    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, false, sampled, false,
-         robots_dir, csv);
+    rows("fenced_row", ssg_bench::fencedRowScene, fenced_rows, chain_seeds, t, baseline, false, plainAt(t), sampled,
+         false, robots_dir, csv);
   }
   if (!scenes.empty())
   {

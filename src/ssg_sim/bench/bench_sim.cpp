@@ -1,0 +1,97 @@
+// Benchmark of the simulated world: physics steps per second on each scene given, with
+// the arms holding still and with one arm following a trajectory (its contacts checked
+// every step, as the trajectory action does). Medians of --runs runs of --steps steps.
+// Usage: bench_sim [--steps N] [--runs R] SCENE.yaml...
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ssg_sim/sim_world.h"
+#include "ssg_sim/trajectory.h"
+
+namespace
+{
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+/// Steps per second over @p steps steps; with @p follow, arm 0 follows a slow ramp.
+double rate(const ssg::World& world, int steps, bool follow)
+{
+  ssg_sim::SimWorld sim(world);
+  std::unique_ptr<ssg_sim::TrajectoryFollower> f;
+  if (follow)
+  {
+    ssg_sim::Trajectory tr;
+    const auto q = sim.jointPositions();
+    ssg_sim::TrajectoryPoint end;
+    end.t = steps * sim.options().step;
+    for (int j : sim.armJoints(0))
+    {
+      tr.joint_names.push_back(sim.jointNames()[j]);
+      const auto& l = sim.jointLimits(j);
+      end.q.push_back(std::clamp(q[j] + 0.1, l.lower, l.upper));
+    }
+    tr.points.push_back(end);
+    f = std::make_unique<ssg_sim::TrajectoryFollower>(sim, 0, tr);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int s = 0; s < steps; ++s)
+  {
+    if (f)
+      f->update();
+    sim.step();
+  }
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return steps / sec;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  try
+  {
+    int steps = 5000, runs = 5;
+    std::vector<std::string> scenes;
+    for (int i = 1; i < argc; ++i)
+    {
+      const std::string a = argv[i];
+      if (a == "--steps" && i + 1 < argc)
+        steps = std::stoi(argv[++i]);
+      else if (a == "--runs" && i + 1 < argc)
+        runs = std::stoi(argv[++i]);
+      else if (a.rfind("--", 0) == 0)
+        throw std::invalid_argument("unknown option or missing value: " + a);
+      else
+        scenes.push_back(a);
+    }
+    std::printf("Physics steps per second (step 2 ms; median of %d runs of %d steps, one thread).\n\n", runs, steps);
+    std::printf("| scene | joints | arms still [steps/s] | x real time | one arm following [steps/s] | x real time |\n");
+    std::printf("|---|---:|---:|---:|---:|---:|\n");
+    for (const auto& file : scenes)
+    {
+      const ssg::World world = ssg::World::load(file);
+      std::vector<double> still, moving;
+      for (int r = 0; r < runs; ++r)
+      {
+        still.push_back(rate(world, steps, false));
+        moving.push_back(rate(world, steps, true));
+      }
+      const ssg_sim::SimWorld probe(world);
+      const double s = median(still), m = median(moving), dt = probe.options().step;
+      std::printf("| %s | %zu | %.0f | %.1f | %.0f | %.1f |\n", world.scene().name.c_str(), probe.jointNames().size(), s,
+                  s * dt, m, m * dt);
+    }
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "bench_sim: %s\n", e.what());
+    return 1;
+  }
+}
