@@ -13,7 +13,10 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "ssg_core/geometry.h"
 
 namespace ssg
 {
@@ -26,6 +29,12 @@ public:
 
 /// A KDL frame as an Eigen isometry.
 Eigen::Isometry3d toEigen(const KDL::Frame& frame);
+/// A URDF pose as an Eigen isometry.
+Eigen::Isometry3d toEigen(const urdf::Pose& pose);
+
+/// A URDF link's collision primitives (boxes, cylinders, spheres; meshes are skipped),
+/// each with its origin in the link frame, in the URDF's order.
+std::vector<std::pair<Shape, Eigen::Isometry3d>> collisionShapes(const urdf::Link& link);
 
 /// Expands a xacro file with arguments ("name:=value") by running the xacro program
 /// (SSG_XACRO, else `xacro` on PATH). @throws ModelError with xacro's own message.

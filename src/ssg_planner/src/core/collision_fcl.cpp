@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "ssg_core/collision_world.h"
+#include "ssg_core/robot_model.h"
 #include "ssg_core/voxel_field.h"
 
 namespace ssg
@@ -16,16 +17,6 @@ namespace ssg
 namespace
 {
 using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
-
-Eigen::Isometry3d toEigen(const urdf::Pose& p)
-{
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  double x, y, z, w;
-  p.rotation.getQuaternion(x, y, z, w);
-  t.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-  return t;
-}
 
 Geometry makeGeometry(const Shape& s)
 {
@@ -46,35 +37,31 @@ struct LinkShape
 };
 
 /// A link's collision elements, with a cylinder between two spheres of its radius at
-/// its ends merged into one capsule (our models' capsules).
+/// its ends merged into one capsule (our models' capsules); every shape grown by @p pad.
 std::vector<LinkShape> linkShapes(const urdf::Link& link, double pad = 0.0)
 {
   struct Raw
   {
-    const urdf::Geometry* g;
+    Shape shape;
     Eigen::Isometry3d origin;
     bool used = false;
   };
   std::vector<Raw> raw;
-  for (const auto& c : link.collision_array)
-    if (c && c->geometry)
-      raw.push_back({c->geometry.get(), toEigen(c->origin)});
-  if (raw.empty() && link.collision && link.collision->geometry)
-    raw.push_back({link.collision->geometry.get(), toEigen(link.collision->origin)});
+  for (auto& [shape, origin] : collisionShapes(link))
+    raw.push_back({std::move(shape), origin});
 
   std::vector<LinkShape> out;
   for (auto& cyl : raw)
   {
-    if (cyl.used || cyl.g->type != urdf::Geometry::CYLINDER)
+    if (cyl.used || cyl.shape.type != Shape::CYLINDER)
       continue;
-    const auto* c = static_cast<const urdf::Cylinder*>(cyl.g);
-    const Eigen::Vector3d ends[2] = {cyl.origin * Eigen::Vector3d(0, 0, -c->length / 2),
-                                     cyl.origin * Eigen::Vector3d(0, 0, c->length / 2)};
+    const double radius = cyl.shape.dimensions[0], length = cyl.shape.dimensions[1];
+    const Eigen::Vector3d ends[2] = {cyl.origin * Eigen::Vector3d(0, 0, -length / 2),
+                                     cyl.origin * Eigen::Vector3d(0, 0, length / 2)};
     Raw* caps[2] = {nullptr, nullptr};
     for (int e = 0; e < 2; ++e)
       for (auto& sp : raw)
-        if (!sp.used && sp.g->type == urdf::Geometry::SPHERE &&
-            std::abs(static_cast<const urdf::Sphere*>(sp.g)->radius - c->radius) < 1e-9 &&
+        if (!sp.used && sp.shape.type == Shape::SPHERE && std::abs(sp.shape.dimensions[0] - radius) < 1e-9 &&
             (sp.origin.translation() - ends[e]).norm() < 1e-6 && &sp != caps[0])
         {
           caps[e] = &sp;
@@ -83,32 +70,25 @@ std::vector<LinkShape> linkShapes(const urdf::Link& link, double pad = 0.0)
     if (caps[0] && caps[1])
     {
       cyl.used = caps[0]->used = caps[1]->used = true;
-      out.push_back({std::make_shared<fcl::Capsuled>(c->radius + pad, c->length), cyl.origin});
+      out.push_back({std::make_shared<fcl::Capsuled>(radius + pad, length), cyl.origin});
     }
   }
   for (auto& r : raw)
   {
     if (r.used)
       continue;
-    switch (r.g->type)
+    const auto& d = r.shape.dimensions;
+    switch (r.shape.type)
     {
-      case urdf::Geometry::BOX:
-      {
-        const auto* b = static_cast<const urdf::Box*>(r.g);
-        out.push_back({std::make_shared<fcl::Boxd>(b->dim.x + 2 * pad, b->dim.y + 2 * pad, b->dim.z + 2 * pad), r.origin});
+      case Shape::BOX:
+        out.push_back({std::make_shared<fcl::Boxd>(d[0] + 2 * pad, d[1] + 2 * pad, d[2] + 2 * pad), r.origin});
         break;
-      }
-      case urdf::Geometry::CYLINDER:
-      {
-        const auto* c = static_cast<const urdf::Cylinder*>(r.g);
-        out.push_back({std::make_shared<fcl::Cylinderd>(c->radius + pad, c->length + 2 * pad), r.origin});
+      case Shape::CYLINDER:
+        out.push_back({std::make_shared<fcl::Cylinderd>(d[0] + pad, d[1] + 2 * pad), r.origin});
         break;
-      }
-      case urdf::Geometry::SPHERE:
-        out.push_back({std::make_shared<fcl::Sphered>(static_cast<const urdf::Sphere*>(r.g)->radius + pad), r.origin});
+      case Shape::SPHERE:
+        out.push_back({std::make_shared<fcl::Sphered>(d[0] + pad), r.origin});
         break;
-      default:
-        break;  // meshes are not used by our models
     }
   }
   return out;

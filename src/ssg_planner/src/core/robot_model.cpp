@@ -24,6 +24,56 @@ Eigen::Isometry3d toEigen(const KDL::Frame& f)
   return t;
 }
 
+Eigen::Isometry3d toEigen(const urdf::Pose& p)
+{
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  double x, y, z, w;
+  p.rotation.getQuaternion(x, y, z, w);
+  t.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+  return t;
+}
+
+std::vector<std::pair<Shape, Eigen::Isometry3d>> collisionShapes(const urdf::Link& link)
+{
+  std::vector<const urdf::Collision*> elements;
+  for (const auto& c : link.collision_array)
+    if (c && c->geometry)
+      elements.push_back(c.get());
+  if (elements.empty() && link.collision && link.collision->geometry)
+    elements.push_back(link.collision.get());
+  std::vector<std::pair<Shape, Eigen::Isometry3d>> out;
+  for (const urdf::Collision* c : elements)
+  {
+    Shape s;
+    switch (c->geometry->type)
+    {
+      case urdf::Geometry::BOX:
+      {
+        const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+        s.type = Shape::BOX;
+        s.dimensions = {b.dim.x, b.dim.y, b.dim.z};
+        break;
+      }
+      case urdf::Geometry::CYLINDER:
+      {
+        const auto& cyl = static_cast<const urdf::Cylinder&>(*c->geometry);
+        s.type = Shape::CYLINDER;
+        s.dimensions = {cyl.radius, cyl.length};
+        break;
+      }
+      case urdf::Geometry::SPHERE:
+        s.type = Shape::SPHERE;
+        s.dimensions = {static_cast<const urdf::Sphere&>(*c->geometry).radius};
+        break;
+      default:
+        continue;  // meshes are not used by our models
+    }
+    out.emplace_back(std::move(s), toEigen(c->origin));
+  }
+  return out;
+}
+
 namespace
 {
 std::string shellQuote(const std::string& s)

@@ -26,15 +26,7 @@ Eigen::Isometry3d toEigen(const btTransform& T)
 
 namespace
 {
-Eigen::Isometry3d toEigen(const urdf::Pose& p)
-{
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return T;
-}
-
-/// A Bullet shape for a scene or URDF primitive; null for one it cannot make (a mesh).
+/// A Bullet shape for a scene or URDF primitive.
 std::unique_ptr<btCollisionShape> makeShape(const ssg::Shape& s)
 {
   std::unique_ptr<btCollisionShape> out;
@@ -55,34 +47,6 @@ std::unique_ptr<btCollisionShape> makeShape(const ssg::Shape& s)
   if (s.type != ssg::Shape::SPHERE)
     out->setMargin(std::min(0.002, 0.25 * *std::min_element(s.dimensions.begin(), s.dimensions.end())));
   return out;
-}
-
-std::optional<ssg::Shape> urdfShape(const urdf::Geometry& g)
-{
-  ssg::Shape s;
-  switch (g.type)
-  {
-    case urdf::Geometry::BOX:
-    {
-      const auto& b = static_cast<const urdf::Box&>(g);
-      s.type = ssg::Shape::BOX;
-      s.dimensions = {b.dim.x, b.dim.y, b.dim.z};
-      return s;
-    }
-    case urdf::Geometry::CYLINDER:
-    {
-      const auto& c = static_cast<const urdf::Cylinder&>(g);
-      s.type = ssg::Shape::CYLINDER;
-      s.dimensions = {c.radius, c.length};
-      return s;
-    }
-    case urdf::Geometry::SPHERE:
-      s.type = ssg::Shape::SPHERE;
-      s.dimensions = {static_cast<const urdf::Sphere&>(g).radius};
-      return s;
-    default:
-      return std::nullopt;
-  }
 }
 
 /// Mass properties gathered for one body: point masses with their own inertia, in
@@ -125,21 +89,19 @@ struct RobotBuilder
     if (link->inertial && link->inertial->mass > 0.0)
     {
       const auto& in = *link->inertial;
-      const Eigen::Isometry3d T = in_body * toEigen(in.origin);
+      const Eigen::Isometry3d T = in_body * ssg::toEigen(in.origin);
       Eigen::Matrix3d I;
       I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       mass[body].m.push_back(in.mass);
       mass[body].p.push_back(T.translation());
       mass[body].I.push_back(T.linear() * I * T.linear().transpose());
     }
-    for (const auto& c : link->collision_array)
-      if (c && c->geometry)
-        if (auto s = urdfShape(*c->geometry))
-          shapes[body].emplace_back(*s, in_body * toEigen(c->origin));
+    for (auto& [shape, origin] : ssg::collisionShapes(*link))
+      shapes[body].emplace_back(std::move(shape), in_body * origin);
     for (const auto& j : link->child_joints)
     {
       const auto child = model.getLink(j->child_link_name);
-      const Eigen::Isometry3d origin = in_body * toEigen(j->parent_to_joint_origin_transform);
+      const Eigen::Isometry3d origin = in_body * ssg::toEigen(j->parent_to_joint_origin_transform);
       switch (j->type)
       {
         case urdf::Joint::FIXED:
