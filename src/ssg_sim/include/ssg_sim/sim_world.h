@@ -127,6 +127,9 @@ public:
   // ---- contacts -------------------------------------------------------------------
   /// Every pair in contact now (penetration or within @p margin), from the narrow phase.
   std::vector<Contact> contacts(double margin = 0.0) const;
+  /// The first contact deeper than @p depth between a link of world arm @p arm and
+  /// anything but an object (another arm, a robot, a static body), or none.
+  std::optional<Contact> collision(std::size_t arm, double depth) const;
 
   // ---- disturbances ---------------------------------------------------------------
   /// Puts robot @p robot's base at @p pose (world), at once.

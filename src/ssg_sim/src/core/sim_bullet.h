@@ -83,8 +83,7 @@ struct JointSim
 
 struct RigidSim
 {
-  ssg::BodySpec spec;
-  bool movable = false;
+  bool movable = false;               ///< a scene object (its tag says so too, for the contact walk)
   std::unique_ptr<btCollisionShape> shape;
   std::unique_ptr<btDefaultMotionState> motion;
   std::unique_ptr<btRigidBody> body;
@@ -130,5 +129,31 @@ struct SimWorld::Impl
   void updateKinematics(int r);
   /// The tag of a collision object (null for one without).
   const Tag* tagOf(const btCollisionObject* o) const;
+  /// Keeps @p t; @return its index (a collision object's user index).
+  int addTag(Tag t);
+  /// Adds a scene body: an object (mass, friction, never asleep) or a static body.
+  /// The name must be free.
+  void addRigid(const ssg::BodySpec& body, bool object, const SimOptions& options);
+  /// Calls @p f(a, b, distance, point on a) for each pair of tagged objects whose
+  /// deepest contact point is within @p margin (distance < 0: penetration).
+  template <class F>
+  void forEachContact(double margin, F&& f) const
+  {
+    for (int i = 0; i < dispatcher->getNumManifolds(); ++i)
+    {
+      const btPersistentManifold* m = dispatcher->getManifoldByIndexInternal(i);
+      const Tag* a = tagOf(m->getBody0());
+      const Tag* b = tagOf(m->getBody1());
+      if (!a || !b || m->getNumContacts() == 0)
+        continue;
+      int deepest = 0;
+      for (int p = 1; p < m->getNumContacts(); ++p)
+        if (m->getContactPoint(p).getDistance() < m->getContactPoint(deepest).getDistance())
+          deepest = p;
+      const btManifoldPoint& cp = m->getContactPoint(deepest);
+      if (cp.getDistance() <= margin)
+        f(*a, *b, static_cast<double>(cp.getDistance()), cp.getPositionWorldOnA());
+    }
+  }
 };
 }  // namespace ssg_sim

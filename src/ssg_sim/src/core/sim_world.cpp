@@ -179,6 +179,41 @@ const Tag* SimWorld::Impl::tagOf(const btCollisionObject* o) const
   return i >= 0 && i < static_cast<int>(tags.size()) ? tags[i].get() : nullptr;
 }
 
+int SimWorld::Impl::addTag(Tag t)
+{
+  tags.push_back(std::make_unique<Tag>(std::move(t)));
+  return static_cast<int>(tags.size()) - 1;
+}
+
+void SimWorld::Impl::addRigid(const ssg::BodySpec& spec, bool object, const SimOptions& options)
+{
+  RigidSim& rb = rigid[spec.name];
+  rb.movable = object;
+  rb.shape = makeShape(spec.shape);
+  const double m = !object ? 0.0 : spec.mass > 0.0 ? spec.mass : 0.1;
+  btVector3 inertia(0, 0, 0);
+  if (object)
+    rb.shape->calculateLocalInertia(m, inertia);
+  rb.motion = std::make_unique<btDefaultMotionState>(toBt(spec.pose));
+  btRigidBody::btRigidBodyConstructionInfo info(m, rb.motion.get(), rb.shape.get(), inertia);
+  info.m_friction = options.friction;
+  if (object)
+  {
+    info.m_rollingFriction = 0.001;
+    info.m_spinningFriction = 0.001;
+  }
+  rb.body = std::make_unique<btRigidBody>(info);
+  if (object)
+    rb.body->setActivationState(DISABLE_DEACTIVATION);
+  Tag t;
+  t.name = spec.name;
+  t.object = object;
+  rb.body->setUserIndex(addTag(t));
+  dynamics->addRigidBody(rb.body.get());
+  if (object)
+    object_names.push_back(spec.name);
+}
+
 SimWorld::SimWorld(const ssg::World& world, const SimOptions& options)
   : world_(world), options_(options), impl_(std::make_unique<Impl>())
 {
@@ -195,22 +230,16 @@ SimWorld::SimWorld(const ssg::World& world, const SimOptions& options)
   im.filter = std::move(filter);
 
   const ssg::Scene& scene = world.scene();
-  auto addTag = [&](Tag t) {
-    im.tags.push_back(std::make_unique<Tag>(std::move(t)));
-    return static_cast<int>(im.tags.size()) - 1;
-  };
 
   // ---- robots ----------------------------------------------------------------------
   im.robots.reserve(scene.robots.size());
+  // every robot has an arm (loadScene requires one), and the arms hold its model
   std::vector<std::shared_ptr<const ssg::RobotModel>> models(scene.robots.size());
   for (const auto& wa : world.arms())
     models[wa.robot] = wa.model;
   for (std::size_t r = 0; r < scene.robots.size(); ++r)
   {
     const ssg::RobotSpec& spec = scene.robots[r];
-    if (!models[r])
-      models[r] = std::make_shared<ssg::RobotModel>(ssg::expandXacro(
-          ssg::robotsDirFor(scene.file) + "/" + spec.model + ".urdf.xacro", spec.args));
     const urdf::ModelInterface& model = models[r]->urdfModel();
     im.robots.emplace_back();
     RobotSim& rs = im.robots.back();
@@ -330,7 +359,7 @@ SimWorld::SimWorld(const ssg::World& world, const SimOptions& options)
       t.name = spec.name + "/" + body.link;
       t.robot = static_cast<int>(r);
       t.body = k;
-      body.collider->setUserIndex(addTag(t));
+      body.collider->setUserIndex(im.addTag(t));
       if (k == 0)
       {
         body.collider->setCollisionFlags(body.collider->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
@@ -426,28 +455,7 @@ SimWorld::SimWorld(const ssg::World& world, const SimOptions& options)
   for (const auto& b : scene.bodies)
     addObstacle(b);
   for (const auto& o : scene.objects)
-  {
-    RigidSim& rb = im.rigid[o.name];
-    rb.spec = o;
-    rb.movable = true;
-    rb.shape = makeShape(o.shape);
-    const double m = o.mass > 0.0 ? o.mass : 0.1;
-    btVector3 inertia(0, 0, 0);
-    rb.shape->calculateLocalInertia(m, inertia);
-    rb.motion = std::make_unique<btDefaultMotionState>(toBt(o.pose));
-    btRigidBody::btRigidBodyConstructionInfo info(m, rb.motion.get(), rb.shape.get(), inertia);
-    info.m_friction = options_.friction;
-    info.m_rollingFriction = 0.001;
-    info.m_spinningFriction = 0.001;
-    rb.body = std::make_unique<btRigidBody>(info);
-    rb.body->setActivationState(DISABLE_DEACTIVATION);
-    Tag t;
-    t.name = o.name;
-    t.object = true;
-    rb.body->setUserIndex(addTag(t));
-    im.dynamics->addRigidBody(rb.body.get());
-    im.object_names.push_back(o.name);
-  }
+    im.addRigid(o, true, options_);
   for (std::size_t r = 0; r < im.robots.size(); ++r)
     im.updateKinematics(static_cast<int>(r));
 }
@@ -691,41 +699,42 @@ void SimWorld::release(std::size_t arm)
   im.dynamics->refreshBroadphaseProxy(rb);
 }
 
+namespace
+{
+Contact makeContact(const Tag& a, const Tag& b, double distance, const btVector3& point)
+{
+  Contact c;
+  c.a = a.name;
+  c.b = b.name;
+  c.arm_a = a.kind == Tag::LINK ? a.arm_group : -1;
+  c.arm_b = b.kind == Tag::LINK ? b.arm_group : -1;
+  c.a_is_object = a.object;
+  c.b_is_object = b.object;
+  c.depth = std::max(0.0, -distance);
+  c.point = toEigen(point);
+  return c;
+}
+}  // namespace
+
 std::vector<Contact> SimWorld::contacts(double margin) const
 {
-  const Impl& im = *impl_;
   std::vector<Contact> out;
-  for (int i = 0; i < im.dispatcher->getNumManifolds(); ++i)
-  {
-    const btPersistentManifold* m = im.dispatcher->getManifoldByIndexInternal(i);
-    const Tag* a = im.tagOf(m->getBody0());
-    const Tag* b = im.tagOf(m->getBody1());
-    if (!a || !b)
-      continue;
-    double deepest = std::numeric_limits<double>::infinity();
-    Eigen::Vector3d point = Eigen::Vector3d::Zero();
-    for (int p = 0; p < m->getNumContacts(); ++p)
-    {
-      const btManifoldPoint& cp = m->getContactPoint(p);
-      if (cp.getDistance() < deepest)
-      {
-        deepest = cp.getDistance();
-        point = toEigen(cp.getPositionWorldOnA());
-      }
-    }
-    if (deepest > margin)
-      continue;
-    Contact c;
-    c.a = a->name;
-    c.b = b->name;
-    c.arm_a = a->kind == Tag::LINK ? a->arm_group : -1;
-    c.arm_b = b->kind == Tag::LINK ? b->arm_group : -1;
-    c.a_is_object = a->object;
-    c.b_is_object = b->object;
-    c.depth = std::max(0.0, -deepest);
-    c.point = point;
-    out.push_back(std::move(c));
-  }
+  impl_->forEachContact(margin, [&](const Tag& a, const Tag& b, double distance, const btVector3& point) {
+    out.push_back(makeContact(a, b, distance, point));
+  });
+  return out;
+}
+
+std::optional<Contact> SimWorld::collision(std::size_t arm, double depth) const
+{
+  const int me = static_cast<int>(arm);
+  auto mine = [&](const Tag& t) { return t.kind == Tag::LINK && t.arm_group == me; };
+  std::optional<Contact> out;
+  impl_->forEachContact(-depth, [&](const Tag& a, const Tag& b, double distance, const btVector3& point) {
+    if (out || distance >= -depth || mine(a) == mine(b) || (mine(a) ? b.object : a.object))
+      return;
+    out = makeContact(a, b, distance, point);
+  });
   return out;
 }
 
@@ -761,18 +770,7 @@ void SimWorld::addObstacle(const ssg::BodySpec& body)
   Impl& im = *impl_;
   if (im.rigid.count(body.name))
     throw SimError("a body named '" + body.name + "' exists");
-  RigidSim& rb = im.rigid[body.name];
-  rb.spec = body;
-  rb.shape = makeShape(body.shape);
-  rb.motion = std::make_unique<btDefaultMotionState>(toBt(body.pose));
-  btRigidBody::btRigidBodyConstructionInfo info(0.0, rb.motion.get(), rb.shape.get());
-  info.m_friction = options_.friction;
-  rb.body = std::make_unique<btRigidBody>(info);
-  Tag t;
-  t.name = body.name;
-  im.tags.push_back(std::make_unique<Tag>(t));
-  rb.body->setUserIndex(static_cast<int>(im.tags.size()) - 1);
-  im.dynamics->addRigidBody(rb.body.get());
+  im.addRigid(body, false, options_);
 }
 
 void SimWorld::removeObstacle(const std::string& name)

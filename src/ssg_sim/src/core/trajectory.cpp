@@ -195,18 +195,12 @@ bool TrajectoryFollower::update()
     return true;
   };
   // a collision first: it is why the arm strays from its path
-  for (const auto& c : sim_.contacts())
+  if (const auto c = sim_.collision(arm_, o_.collision_depth))
   {
-    if (c.depth <= o_.collision_depth)
-      continue;
-    const bool mine_a = c.arm_a == static_cast<int>(arm_), mine_b = c.arm_b == static_cast<int>(arm_);
-    if (mine_a == mine_b)
-      continue;
-    const bool other_is_object = mine_a ? c.b_is_object : c.a_is_object;
-    if (!other_is_object)
-      return finish(ExecCode::COLLISION, (mine_a ? c.a : c.b) + " touches " + (mine_a ? c.b : c.a) + " (" +
-                                             std::to_string(1e3 * c.depth) + " mm deep) at t = " + std::to_string(t) +
-                                             " s");
+    const bool mine_a = c->arm_a == static_cast<int>(arm_);
+    return finish(ExecCode::COLLISION, (mine_a ? c->a : c->b) + " touches " + (mine_a ? c->b : c->a) + " (" +
+                                           std::to_string(1e3 * c->depth) + " mm deep) at t = " + std::to_string(t) +
+                                           " s");
   }
   if (t <= t_end && worst > o_.path_tolerance)
   {
