@@ -131,6 +131,34 @@ TEST(Conversions, PoseRoundTrip)
   std::string error;
   ASSERT_TRUE(ssg::fromMsg(ssg::toMsg(p), q, error));
   EXPECT_TRUE(q.isApprox(p, 1e-12));
+  EXPECT_TRUE(ssg::fromMsg(ssg::toTransform(p)).isApprox(p, 1e-12));
+}
+
+// A trajectory message and back: velocities only where the message gives them.
+TEST(Conversions, TrajectoryRoundTrip)
+{
+  ssg::Trajectory tr;
+  tr.joint_names = {"r1/joint_1", "r1/joint_2"};
+  tr.t = {0.0, 0.5, 1.25};
+  tr.q = {{0.0, 0.1}, {0.2, 0.3}, {0.4, 0.5}};
+  const auto m = ssg::toMsg(tr);
+  for (const auto& p : m.points)
+    EXPECT_TRUE(p.velocities.empty());
+  auto back = ssg::fromMsg(m);
+  EXPECT_EQ(back.joint_names, tr.joint_names);
+  EXPECT_EQ(back.t, tr.t);
+  EXPECT_EQ(back.q, tr.q);
+  EXPECT_TRUE(back.v.empty());
+
+  tr.v = {{0.0, 0.0}, {0.4, 0.4}, {0.0, 0.0}};
+  back = ssg::fromMsg(ssg::toMsg(tr));
+  EXPECT_EQ(back.v, tr.v);
+  auto partial = ssg::toMsg(tr);
+  partial.points[0].velocities.clear();
+  back = ssg::fromMsg(partial);
+  ASSERT_EQ(back.v.size(), 3u);
+  EXPECT_TRUE(back.v[0].empty());
+  EXPECT_EQ(back.v[1], tr.v[1]);
 }
 
 TEST(Conversions, PlanningSceneGoesToTheArmPlannerAndBadScenesAreRefused)

@@ -29,15 +29,14 @@ double rate(const ssg::World& world, int steps, bool follow)
   {
     ssg_sim::Trajectory tr;
     const auto q = sim.jointPositions();
-    ssg_sim::TrajectoryPoint end;
-    end.t = steps * sim.options().step;
+    tr.t = {steps * sim.options().step};
+    tr.q.emplace_back();
     for (int j : sim.armJoints(0))
     {
       tr.joint_names.push_back(sim.jointNames()[j]);
       const auto& l = sim.jointLimits(j);
-      end.q.push_back(std::clamp(q[j] + 0.1, l.lower, l.upper));
+      tr.q.back().push_back(std::clamp(q[j] + 0.1, l.lower, l.upper));
     }
-    tr.points.push_back(end);
     f = std::make_unique<ssg_sim::TrajectoryFollower>(sim, 0, tr);
   }
   const auto t0 = std::chrono::steady_clock::now();

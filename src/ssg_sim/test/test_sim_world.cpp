@@ -243,11 +243,10 @@ ssg_sim::Trajectory ramp(const ssg_sim::SimWorld& sim, std::size_t arm, double d
     tr.joint_names.push_back(sim.jointNames()[j]);
   for (int p = 1; p <= n; ++p)
   {
-    ssg_sim::TrajectoryPoint pt;
-    pt.t = T * p / n;
+    tr.t.push_back(T * p / n);
+    tr.q.emplace_back();
     for (double q : q0)
-      pt.q.push_back(q + dq * p / n);
-    tr.points.push_back(pt);
+      tr.q.back().push_back(q + dq * p / n);
   }
   return tr;
 }
@@ -272,7 +271,7 @@ TEST(Trajectory, FollowedToTheLastPoint)
   EXPECT_EQ(st.code, ssg_sim::ExecCode::SUCCESSFUL) << st.message;
   const auto q = armQ(sim, 0);
   for (std::size_t i = 0; i < q.size(); ++i)
-    EXPECT_NEAR(q[i], tr.points.back().q[i], 0.02);
+    EXPECT_NEAR(q[i], tr.q.back()[i], 0.02);
   EXPECT_NEAR(sim.time(), 2.0, 0.5);
 }
 
@@ -294,23 +293,24 @@ TEST(Trajectory, BadTrajectoriesAreRefusedWithTheirCode)
   t.joint_names[0] = sim.jointNames()[sim.armJoints(1)[0]];  // the other arm's
   EXPECT_EQ(code(t), ExecCode::INVALID_JOINTS);
   t = good;
-  t.points.clear();
+  t.t.clear();
+  t.q.clear();
   EXPECT_EQ(code(t), ExecCode::INVALID_GOAL);
   t = good;
-  t.points[2].q[3] = std::nan("");
+  t.q[2][3] = std::nan("");
   EXPECT_EQ(code(t), ExecCode::INVALID_GOAL);
   t = good;
-  t.points[2].t = t.points[1].t;
+  t.t[2] = t.t[1];
   EXPECT_EQ(code(t), ExecCode::INVALID_GOAL);
   t = good;
-  t.points[3].q[0] += 1.0;  // 1 rad in 0.5 s: beyond 0.69 rad/s
+  t.q[3][0] += 1.0;  // 1 rad in 0.5 s: beyond 0.69 rad/s
   EXPECT_EQ(code(t), ExecCode::INVALID_GOAL);
   t = good;
-  t.points[0].t = 0.0;
-  t.points[0].q[0] += 0.5;  // starts away from where the arm is
+  t.t[0] = 0.0;
+  t.q[0][0] += 0.5;  // starts away from where the arm is
   EXPECT_EQ(code(t), ExecCode::INVALID_GOAL);
   t = good;
-  t.points[1].q.pop_back();
+  t.q[1].pop_back();
   EXPECT_EQ(code(t), ExecCode::INVALID_GOAL);
   // the sim runs on after all that
   const double before = sim.time();
@@ -335,7 +335,7 @@ TEST(Trajectory, ACollisionAbortsTheMotion)
   sim.resetJoint(j1, q1);
   sim.addObstacle(box);
   auto tr = ramp(sim, a, 0.0, 2.0, 2);
-  tr.points.back().q[0] = q1 + 1.0;
+  tr.q.back()[0] = q1 + 1.0;
   const auto st = execute(sim, a, tr);
   EXPECT_EQ(st.code, ssg_sim::ExecCode::COLLISION) << st.message;
   EXPECT_NE(st.message.find("in_the_way"), std::string::npos) << st.message;

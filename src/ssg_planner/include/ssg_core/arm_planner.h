@@ -23,6 +23,9 @@ struct Trajectory
   std::vector<std::string> joint_names;
   std::vector<double> t;                  ///< from the start of the trajectory [s]
   std::vector<std::vector<double>> q;     ///< one configuration per time [rad or m]
+  /// velocities per time [rad/s or m/s], or empty: not given (the planner gives none;
+  /// a message may)
+  std::vector<std::vector<double>> v;
   double duration() const { return t.empty() ? 0.0 : t.back(); }
   /// The configuration at time @p time from the start, linear between points; the first
   /// before the start, the last after the end (empty when there are no points).

@@ -4,6 +4,7 @@
 
 #include <geometry_msgs/Point.h>
 #include <geometry_msgs/Pose.h>
+#include <geometry_msgs/Transform.h>
 #include <ros/time.h>
 #include <ssg_msgs/ArmSequence.h>
 #include <ssg_msgs/ManipulationPlan.h>
@@ -28,6 +29,10 @@ namespace ssg
 geometry_msgs::Pose toMsg(const Eigen::Isometry3d& pose);
 geometry_msgs::Point toMsg(const Eigen::Vector3d& p);
 Eigen::Vector3d fromMsg(const geometry_msgs::Point& p);
+
+/// A pose as a tf transform, and back (the quaternion normalised).
+geometry_msgs::Transform toTransform(const Eigen::Isometry3d& pose);
+Eigen::Isometry3d fromMsg(const geometry_msgs::Transform& t);
 
 /// A pose from a message. @return false (and why in @p error) on a non-finite value or
 /// a quaternion whose norm is not 1 within 1e-3 (a near-unit one is normalised).
@@ -68,6 +73,9 @@ bool applyObstacles(World& world, const ssg_msgs::ObstacleArray& msg, std::strin
 
 /// A trajectory as a message, its joint names prefixed with @p name_prefix.
 trajectory_msgs::JointTrajectory toMsg(const Trajectory& trajectory, const std::string& name_prefix = "");
+/// A trajectory from a message, its joint names as they are; velocities (Trajectory::v)
+/// only when a point gives them, then one entry per point (empty where one does not).
+Trajectory fromMsg(const trajectory_msgs::JointTrajectory& msg);
 /// A task plan as a message: arm ids from @p world, one JointTrajectory per leg.
 ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& plan);
 /// The ssg_msgs/ResultCode value of a task code.

@@ -21,6 +21,25 @@ geometry_msgs::Pose toMsg(const Eigen::Isometry3d& pose)
   return m;
 }
 
+geometry_msgs::Transform toTransform(const Eigen::Isometry3d& pose)
+{
+  const geometry_msgs::Pose p = toMsg(pose);
+  geometry_msgs::Transform t;
+  t.translation.x = p.position.x;
+  t.translation.y = p.position.y;
+  t.translation.z = p.position.z;
+  t.rotation = p.orientation;
+  return t;
+}
+
+Eigen::Isometry3d fromMsg(const geometry_msgs::Transform& t)
+{
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  p.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
+  p.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
+  return p;
+}
+
 geometry_msgs::Point toMsg(const Eigen::Vector3d& p)
 {
   geometry_msgs::Point m;
@@ -235,10 +254,29 @@ trajectory_msgs::JointTrajectory toMsg(const Trajectory& tr, const std::string& 
   {
     trajectory_msgs::JointTrajectoryPoint p;
     p.positions = tr.q[k];
+    if (!tr.v.empty())
+      p.velocities = tr.v[k];
     p.time_from_start = ros::Duration(tr.t[k]);
     m.points.push_back(p);
   }
   return m;
+}
+
+Trajectory fromMsg(const trajectory_msgs::JointTrajectory& msg)
+{
+  Trajectory tr;
+  tr.joint_names = msg.joint_names;
+  bool velocities = false;
+  for (const auto& p : msg.points)
+  {
+    tr.t.push_back(p.time_from_start.toSec());
+    tr.q.push_back(p.positions);
+    velocities = velocities || !p.velocities.empty();
+  }
+  if (velocities)
+    for (const auto& p : msg.points)
+      tr.v.push_back(p.velocities);
+  return tr;
 }
 
 ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& tp)
@@ -393,13 +431,9 @@ PlanResult fromPlanArmMotion(const ssg_msgs::PlanArmMotion::Response& res)
     default: r.code = PlanCode::INVALID_INPUT; break;
   }
   r.message = res.message;
-  for (const auto& n : res.trajectory.joint_names)
-    r.trajectory.joint_names.push_back(n.substr(n.find('/') + 1));  // "<robot>/<joint>"
-  for (const auto& p : res.trajectory.points)
-  {
-    r.trajectory.t.push_back(p.time_from_start.toSec());
-    r.trajectory.q.push_back(p.positions);
-  }
+  r.trajectory = fromMsg(res.trajectory);
+  for (auto& n : r.trajectory.joint_names)
+    n = n.substr(n.find('/') + 1);  // "<robot>/<joint>"
   r.path = r.trajectory.q;
   if (r.ok() && r.path.empty())
   {

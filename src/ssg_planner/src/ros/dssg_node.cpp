@@ -15,14 +15,6 @@ namespace ssg
 {
 namespace
 {
-Eigen::Isometry3d fromTransform(const geometry_msgs::Transform& t)
-{
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  p.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
-  p.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z).normalized().toRotationMatrix();
-  return p;
-}
-
 bool finite(const geometry_msgs::Point& p)
 {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
@@ -85,7 +77,7 @@ void DssgNode::onTimer(const ros::TimerEvent&)
                         world_frame_.c_str(), robot.base_frame.c_str(), e.what());
       continue;
     }
-    const Eigen::Isometry3d base = fromTransform(t.transform);
+    const Eigen::Isometry3d base = fromMsg(t.transform);
     if (!base.matrix().allFinite())
     {
       ROS_WARN_THROTTLE(10.0, "dssg_node: tf of %s is not finite; ignored", robot.base_frame.c_str());
@@ -128,7 +120,7 @@ void DssgNode::onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg)
     try
     {
       const auto t = tf_buffer_.lookupTransform(world_frame_, frame, msg->header.stamp, ros::Duration(0.1));
-      const Eigen::Isometry3d w = fromTransform(t.transform);
+      const Eigen::Isometry3d w = fromMsg(t.transform);
       for (auto& o : obstacles)
         o.pose = w * o.pose;
     }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ssg_core/arm_planner.h"
 #include "ssg_sim/sim_world.h"
 
 namespace ssg_sim
@@ -24,17 +25,9 @@ enum class ExecCode
 };
 const char* execCodeName(ExecCode c);
 
-struct TrajectoryPoint
-{
-  double t = 0.0;                 ///< from the trajectory's start [s]
-  std::vector<double> q, v;       ///< positions, and velocities (empty: not given)
-};
-
-struct Trajectory
-{
-  std::vector<std::string> joint_names;  ///< "<robot>/<joint>"
-  std::vector<TrajectoryPoint> points;
-};
+/// The trajectories run here are the planner's (ssg::Trajectory), with joint names
+/// "<robot>/<joint>" and velocities where given.
+using ssg::Trajectory;
 
 struct ExecOptions
 {
@@ -80,8 +73,13 @@ private:
   SimWorld& sim_;
   std::size_t arm_;
   ExecOptions o_;
+  struct Point
+  {
+    double t = 0.0;
+    std::vector<double> q, v;
+  };
   std::vector<int> joints_;
-  std::vector<TrajectoryPoint> points_;  ///< the current state at 0 first when the first point is later
+  std::vector<Point> points_;  ///< the current state at 0 first when the first point is later
   double t0_ = 0.0;
   bool done_ = false;
   ExecStatus status_;

@@ -56,45 +56,51 @@ ExecStatus checkTrajectory(const SimWorld& sim, std::size_t arm, const Trajector
   if (idx.size() != arm_joints.size())
     return fail(ExecCode::INVALID_JOINTS, id + " has " + std::to_string(arm_joints.size()) + " joints, the trajectory names " +
                                               std::to_string(idx.size()));
-  if (tr.points.empty())
+  if (tr.t.empty())
     return fail(ExecCode::INVALID_GOAL, "the trajectory has no point");
+  if (tr.q.size() != tr.t.size() || (!tr.v.empty() && tr.v.size() != tr.t.size()))
+    return fail(ExecCode::INVALID_GOAL, "the trajectory has " + std::to_string(tr.t.size()) + " times, " +
+                                            std::to_string(tr.q.size()) + " positions and " +
+                                            std::to_string(tr.v.size()) + " velocities");
   const auto q_now = sim.jointPositions();
   double t_prev = -1.0;
-  for (std::size_t p = 0; p < tr.points.size(); ++p)
+  for (std::size_t p = 0; p < tr.t.size(); ++p)
   {
-    const auto& pt = tr.points[p];
+    const double t = tr.t[p];
+    const auto& q = tr.q[p];
+    const std::vector<double>* v = tr.v.empty() || tr.v[p].empty() ? nullptr : &tr.v[p];
     const std::string at = "point " + std::to_string(p);
-    if (pt.q.size() != idx.size())
-      return fail(ExecCode::INVALID_GOAL, at + " has " + std::to_string(pt.q.size()) + " positions for " +
+    if (q.size() != idx.size())
+      return fail(ExecCode::INVALID_GOAL, at + " has " + std::to_string(q.size()) + " positions for " +
                                               std::to_string(idx.size()) + " joints");
-    if (!pt.v.empty() && pt.v.size() != idx.size())
-      return fail(ExecCode::INVALID_GOAL, at + " has " + std::to_string(pt.v.size()) + " velocities for " +
+    if (v && v->size() != idx.size())
+      return fail(ExecCode::INVALID_GOAL, at + " has " + std::to_string(v->size()) + " velocities for " +
                                               std::to_string(idx.size()) + " joints");
-    if (!std::isfinite(pt.t) || pt.t < 0.0 || pt.t <= t_prev)
-      return fail(ExecCode::INVALID_GOAL, at + ": time " + std::to_string(pt.t) +
+    if (!std::isfinite(t) || t < 0.0 || t <= t_prev)
+      return fail(ExecCode::INVALID_GOAL, at + ": time " + std::to_string(t) +
                                               " is not finite, negative, or not after the last point's");
     for (std::size_t i = 0; i < idx.size(); ++i)
     {
       const auto& l = sim.jointLimits(idx[i]);
-      if (!std::isfinite(pt.q[i]) || (!pt.v.empty() && !std::isfinite(pt.v[i])))
+      if (!std::isfinite(q[i]) || (v && !std::isfinite((*v)[i])))
         return fail(ExecCode::INVALID_GOAL, at + ": " + tr.joint_names[i] + " is not finite");
-      if (!l.continuous && (pt.q[i] < l.lower - 1e-6 || pt.q[i] > l.upper + 1e-6))
+      if (!l.continuous && (q[i] < l.lower - 1e-6 || q[i] > l.upper + 1e-6))
       {
         std::ostringstream s;
-        s << at << ": " << tr.joint_names[i] << " = " << pt.q[i] << " is outside its limits [" << l.lower << ", "
+        s << at << ": " << tr.joint_names[i] << " = " << q[i] << " is outside its limits [" << l.lower << ", "
           << l.upper << "]";
         return fail(ExecCode::INVALID_GOAL, s.str());
       }
       // the move from the last point (or from where the joint is, for the first)
-      const double from = p == 0 ? q_now[idx[i]] : tr.points[p - 1].q[i];
-      const double dt = p == 0 ? pt.t : pt.t - t_prev;
-      const double d = std::abs(pt.q[i] - from);
-      if (p == 0 && pt.t == 0.0)
+      const double from = p == 0 ? q_now[idx[i]] : tr.q[p - 1][i];
+      const double dt = p == 0 ? t : t - t_prev;
+      const double d = std::abs(q[i] - from);
+      if (p == 0 && t == 0.0)
       {
         if (d > o.start_tolerance)
         {
           std::ostringstream s;
-          s << "point 0 at t = 0: " << tr.joint_names[i] << " = " << pt.q[i] << " is " << d
+          s << "point 0 at t = 0: " << tr.joint_names[i] << " = " << q[i] << " is " << d
             << " from where the joint is (" << from << ")";
           return fail(ExecCode::INVALID_GOAL, s.str());
         }
@@ -107,7 +113,7 @@ ExecStatus checkTrajectory(const SimWorld& sim, std::size_t arm, const Trajector
         return fail(ExecCode::INVALID_GOAL, s.str());
       }
     }
-    t_prev = pt.t;
+    t_prev = t;
   }
   return {};
 }
@@ -117,14 +123,10 @@ TrajectoryFollower::TrajectoryFollower(SimWorld& sim, std::size_t arm, const Tra
 {
   for (const auto& n : tr.joint_names)
     joints_.push_back(sim.jointIndex(n));
-  if (tr.points.front().t > 0.0)
-  {
-    TrajectoryPoint start;
-    start.q = actual();
-    start.v.assign(joints_.size(), 0.0);
-    points_.push_back(start);
-  }
-  points_.insert(points_.end(), tr.points.begin(), tr.points.end());
+  if (tr.t.front() > 0.0)
+    points_.push_back({0.0, actual(), std::vector<double>(joints_.size(), 0.0)});
+  for (std::size_t p = 0; p < tr.t.size(); ++p)
+    points_.push_back({tr.t[p], tr.q[p], tr.v.empty() ? std::vector<double>() : tr.v[p]});
   // velocities where none are given: zero at the ends, the mean of the two moves between
   for (std::size_t p = 0; p < points_.size(); ++p)
   {
@@ -150,9 +152,9 @@ std::vector<double> TrajectoryFollower::desired(double t) const
   if (t >= points_.back().t)
     return points_.back().q;
   const auto it = std::upper_bound(points_.begin(), points_.end(), t,
-                                   [](double x, const TrajectoryPoint& p) { return x < p.t; });
-  const TrajectoryPoint& b = *it;
-  const TrajectoryPoint& a = *(it - 1);
+                                   [](double x, const Point& p) { return x < p.t; });
+  const Point& b = *it;
+  const Point& a = *(it - 1);
   const double h = b.t - a.t, s = (t - a.t) / h;
   // cubic Hermite between the two points
   const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s;

@@ -41,21 +41,6 @@ ExecOptions execOptions(const ssg_msgs::FollowJointTrajectoryGoal& g)
   return o;
 }
 
-Trajectory fromMsg(const trajectory_msgs::JointTrajectory& m)
-{
-  Trajectory t;
-  t.joint_names = m.joint_names;
-  for (const auto& p : m.points)
-  {
-    TrajectoryPoint tp;
-    tp.t = p.time_from_start.toSec();
-    tp.q = p.positions;
-    tp.v = p.velocities;
-    t.points.push_back(std::move(tp));
-  }
-  return t;
-}
-
 /// How long a gripper may take to close on something [s].
 constexpr double GRIP_TIMEOUT = 2.0;
 }  // namespace
@@ -219,11 +204,7 @@ void SimNode::publish()
     t.header.stamp = stamp;
     t.header.frame_id = world_.scene().frame;
     t.child_frame_id = name;
-    const auto p = ssg::toMsg(pose);
-    t.transform.translation.x = p.position.x;
-    t.transform.translation.y = p.position.y;
-    t.transform.translation.z = p.position.z;
-    t.transform.rotation = p.orientation;
+    t.transform = ssg::toTransform(pose);
     tfs.push_back(t);
   }
   tf_.sendTransform(tfs);
@@ -259,7 +240,7 @@ void SimNode::onTrajectoryGoal(std::size_t a)
   const auto goal = arm.trajectory->acceptNewGoal();
   if (!goal)
     return;
-  const Trajectory tr = fromMsg(goal->trajectory);
+  const Trajectory tr = ssg::fromMsg(goal->trajectory);
   const ExecOptions o = execOptions(*goal);
   const ExecStatus checked = checkTrajectory(*sim_, a, tr, o);
   if (checked.code != ExecCode::SUCCESSFUL)
