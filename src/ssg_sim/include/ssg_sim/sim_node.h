@@ -19,7 +19,6 @@
 
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <vector>
 
 #include "ssg_core/world.h"

@@ -148,9 +148,8 @@ public:
   /// Index of arm "<robot>/<arm>" in world().arms(), or -1.
   int armIndex(const std::string& id) const;
 
-  /// The Bullet world, for ray casts (depth cameras). Opaque here: see sim_bullet.h.
+  /// The Bullet state (src/core/sim_bullet.h, private to ssg_sim_core).
   struct Impl;
-  const Impl& impl() const { return *impl_; }
 
 private:
   const ssg::World& world_;
