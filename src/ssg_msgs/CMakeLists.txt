@@ -8,6 +8,7 @@ add_message_files(FILES
   ArmNode.msg
   ArmSequence.msg
   BodyStates.msg
+  GraspEvent.msg
   HeldObject.msg
   ManipulationLeg.msg
   ManipulationPlan.msg
@@ -25,6 +26,7 @@ add_service_files(FILES
   PlanArmMotion.srv
 )
 add_action_files(FILES
+  ExecuteTransfer.action
   FollowJointTrajectory.action
   Gripper.action
   PlanTransfer.action

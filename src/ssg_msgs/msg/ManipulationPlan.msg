@@ -5,4 +5,5 @@ string object                   # name of the object
 string[] arm_sequence           # arm ids, from the arm that picks to the arm that places
 geometry_msgs/Point[] meet_points  # held object's centre at each handoff, graph frame [m]
 ssg_msgs/ManipulationLeg[] legs
+ssg_msgs/GraspEvent[] events     # in time order; a grasp and a release at one time: the grasp first
 float64 planning_time           # [s]

@@ -14,6 +14,7 @@ int32 GOAL_IN_COLLISION = -11   # the goal state collides
 int32 NO_IK_SOLUTION = -12      # no joint configuration reaches the requested pose
 int32 TIMED_OUT = -13           # the planner ran out of time
 int32 NO_MEET_POINT = -14       # no feasible meet point for a pair of successive arms
-int32 CANCELED = -15            # the request was canceled while it was planned
+int32 CANCELED = -15            # the request was canceled while it was planned (or run)
+int32 EXECUTION_FAILED = -16    # a leg or a gripper command failed on the arms, replans used up
 
 int32 val

@@ -257,4 +257,60 @@ TEST(Conversions, APlanNamesEachJointByItsRobot)
     }
   }
   EXPECT_TRUE(fanuc_joints.count("fanuc_a/joint_1") && fanuc_joints.count("fanuc_b/joint_1"));
+  // Its grasps and releases, in time order, by arm id.
+  ASSERT_EQ(m.events.size(), tp.events.size());
+  ASSERT_FALSE(m.events.empty());
+  EXPECT_EQ(m.events.front().kind, ssg_msgs::GraspEvent::GRASP);
+  EXPECT_EQ(m.events.front().arm, world.arms()[static_cast<std::size_t>(tp.sequence.front())].id);
+  EXPECT_EQ(m.events.back().kind, ssg_msgs::GraspEvent::RELEASE);
+  for (std::size_t k = 1; k < m.events.size(); ++k)
+    EXPECT_LE(m.events[k - 1].time, m.events[k].time);
+}
+
+TEST(Conversions, AStartStateNamesWhatIsWrongWithIt)
+{
+  ssg::WorldOptions wo;
+  wo.cache_dir = ssg_test::tempDir() + "/reach";
+  const ssg::World world = ssg::World::load(ssg_test::scenesDir() + "/grocery_four_arms.yaml", wo);
+  std::size_t fanuc_b = 0;
+  for (std::size_t a = 0; a < world.arms().size(); ++a)
+    if (world.arms()[a].id == "fanuc_b/arm")
+      fanuc_b = a;
+  sensor_msgs::JointState js;
+  for (const auto& j : world.arms()[fanuc_b].chain->jointNames())
+  {
+    js.name.push_back("fanuc_b/" + j);
+    js.position.push_back(0.1);
+  }
+  geometry_msgs::Pose grasp;
+  grasp.orientation.w = 1.0;
+  ssg::ManipulationOptions::Start st;
+  std::string why;
+  ASSERT_TRUE(ssg::startFromMsg(world, js, "fanuc_b/arm", grasp, st, why)) << why;
+  ASSERT_EQ(st.joints.size(), 1u);
+  EXPECT_EQ(st.joints.at(fanuc_b), std::vector<double>(js.name.size(), 0.1));
+  EXPECT_EQ(st.holder, static_cast<int>(fanuc_b));
+  const auto refused = [&](sensor_msgs::JointState j, const std::string& holder, const std::string& says) {
+    ssg::ManipulationOptions::Start s;
+    std::string e;
+    EXPECT_FALSE(ssg::startFromMsg(world, j, holder, grasp, s, e)) << says;
+    EXPECT_NE(e.find(says), std::string::npos) << e;
+  };
+  refused(js, "fanuc_c/arm", "holder: no arm fanuc_c/arm");
+  auto bad = js;
+  bad.name[0] = "fanuc_b/joint_9";
+  refused(bad, "", "no arm joint fanuc_b/joint_9");
+  bad = js;
+  bad.position[2] = std::nan("");
+  refused(bad, "", "joint fanuc_b/joint_3 is not finite");
+  bad = js;
+  bad.name.pop_back();
+  bad.position.pop_back();
+  refused(bad, "", "some of its joints but not fanuc_b/joint_6");
+  bad = js;
+  bad.name[1] = bad.name[0];
+  refused(bad, "", "named twice");
+  bad = js;
+  bad.position.pop_back();
+  refused(bad, "", "names but");
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "../bench/row_scenes.h"
 #include "../bench/voxelize.h"
@@ -1341,4 +1342,118 @@ TEST(PlanCheck, AnArmInTwoTasksAtOnceIsNamed)
       ssg::checkPlans(world, {tp, other}, {task.goal, world.scene().tasks.at(1).goal}, {0.0, receive->start_time});
   EXPECT_TRUE(says(held[1], "r1/arm takes o2 at t ") && says(held[1], " s while it holds o1"))
       << (held[1].empty() ? "sound" : held[1].front());
+}
+
+namespace
+{
+/// Where every arm of @p tp is at plan time @p t (home before its first leg).
+std::map<std::size_t, std::vector<double>> armsAt(const ssg::ManipulationPlanner& planner, const ssg::TaskPlan& tp,
+                                                  double t)
+{
+  std::map<std::size_t, std::vector<double>> q;
+  for (std::size_t a = 0; a < planner.world().arms().size(); ++a)
+    q[a] = planner.home(a);
+  for (const auto& leg : tp.legs)
+    if (leg.start_time <= t)
+      q[static_cast<std::size_t>(leg.arm)] = leg.trajectory.at(t - leg.start_time);
+  return q;
+}
+
+/// Each arm's first leg in @p tp starts where @p start has it.
+void expectStartsFrom(const ssg::TaskPlan& tp, const std::map<std::size_t, std::vector<double>>& start)
+{
+  std::set<int> seen;
+  for (const auto& leg : tp.legs)
+  {
+    if (!seen.insert(leg.arm).second)
+      continue;
+    const auto& q0 = start.at(static_cast<std::size_t>(leg.arm));
+    for (std::size_t j = 0; j < q0.size(); ++j)
+      EXPECT_NEAR(leg.trajectory.q.front()[j], q0[j], 1e-9) << leg.purpose << ", joint " << j;
+  }
+}
+}  // namespace
+
+// What the execution monitor replans from: the arms where a run stopped, the object on
+// its table or in a gripper.
+TEST(Manipulation, ReplansFromWhereTheArmsStopped)
+{
+  const ssg::World world = load("movo_two_tables");
+  ssg::ManipulationPlanner planner(world);
+  const auto& task = world.scene().tasks.at(0);
+  ssg::ManipulationOptions o;
+  o.motion.seed = 3;
+  const ssg::TaskPlan first = planner.plan(task.object, task.goal, o);
+  ASSERT_TRUE(first.ok()) << first.message;
+  const auto legOf = [&](const std::string& purpose) {
+    return *std::find_if(first.legs.begin(), first.legs.end(), [&](const ssg::Leg& l) { return l.purpose == purpose; });
+  };
+
+  // Stopped half way to the pick: the object still on its table.
+  {
+    const ssg::Leg& pick = legOf("pick");
+    ssg::ManipulationOptions from = o;
+    from.start.joints = armsAt(planner, first, pick.start_time + 0.5 * pick.trajectory.duration());
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, from);
+    ASSERT_TRUE(tp.ok()) << tp.message;
+    EXPECT_EQ(ids(world, tp.sequence), ids(world, first.sequence));
+    expectStartsFrom(tp, from.start.joints);
+    ASSERT_FALSE(tp.events.empty());
+    EXPECT_EQ(tp.events.front().kind, ssg::GraspEvent::GRASP);
+    EXPECT_EQ(tp.events.front().arm, first.sequence.front());
+    EXPECT_LT((tp.object_end.translation() - task.goal.translation()).norm(), 0.01);
+  }
+  // Stopped as it was to lift the object: the holder goes on with it, lifting it clear
+  // first; the next arm's grasp is the plan's first event.
+  {
+    const ssg::Leg& lift = legOf("lift");
+    ssg::ManipulationOptions from = o;
+    from.start.joints = armsAt(planner, first, lift.start_time);
+    from.start.holder = lift.arm;
+    from.start.grasp = lift.grasp;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, from);
+    ASSERT_TRUE(tp.ok()) << tp.message;
+    EXPECT_EQ(ids(world, tp.sequence), ids(world, first.sequence));
+    expectStartsFrom(tp, from.start.joints);
+    EXPECT_EQ(tp.legs.front().purpose, "lift");
+    EXPECT_EQ(tp.legs.front().kind, ssg::Leg::TRANSFER);
+    ASSERT_FALSE(tp.events.empty());
+    EXPECT_EQ(tp.events.front().kind, ssg::GraspEvent::GRASP);
+    EXPECT_EQ(tp.events.front().arm, first.sequence.back());
+    const ssg::CollisionWorld& cw = planner.collisionWorld();
+    const int c = planner.collisionArm(static_cast<std::size_t>(lift.arm));
+    const Eigen::Isometry3d held = cw.toolPose(c, from.start.joints.at(static_cast<std::size_t>(lift.arm))) * lift.grasp;
+    EXPECT_LT((tp.object_start.translation() - held.translation()).norm(), 1e-9);
+    EXPECT_LT((tp.object_end.translation() - task.goal.translation()).norm(), 0.01);
+  }
+  // Held by the arm that places it: no handoff left.
+  {
+    const ssg::Leg& to_goal = legOf("to goal");
+    ssg::ManipulationOptions from = o;
+    from.start.joints = armsAt(planner, first, to_goal.start_time + 0.5 * to_goal.trajectory.duration());
+    from.start.holder = to_goal.arm;
+    from.start.grasp = to_goal.grasp;
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, from);
+    ASSERT_TRUE(tp.ok()) << tp.message;
+    EXPECT_EQ(ids(world, tp.sequence), std::vector<std::string>{world.arms()[to_goal.arm].id});
+    EXPECT_TRUE(tp.meet_points.empty());
+    ASSERT_FALSE(tp.events.empty());
+    EXPECT_EQ(tp.events.front().kind, ssg::GraspEvent::RELEASE);
+    EXPECT_LT((tp.object_end.translation() - task.goal.translation()).norm(), 0.01);
+  }
+  // Bad starts are refused, naming what is wrong.
+  {
+    ssg::ManipulationOptions from = o;
+    from.start.joints[0] = {0.0};
+    const ssg::TaskPlan tp = planner.plan(task.object, task.goal, from);
+    EXPECT_EQ(tp.code, ssg::TaskCode::INVALID_INPUT);
+    EXPECT_NE(tp.message.find("joints, given 1"), std::string::npos) << tp.message;
+    from.start.joints.clear();
+    from.start.holder = 7;
+    EXPECT_EQ(planner.plan(task.object, task.goal, from).code, ssg::TaskCode::INVALID_INPUT);
+  }
+  // The planner is as it was: the first plan again.
+  const ssg::TaskPlan again = planner.plan(task.object, task.goal, o);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again.legs.size(), first.legs.size());
 }

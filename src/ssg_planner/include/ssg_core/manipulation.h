@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -119,6 +120,19 @@ struct ManipulationOptions
   /// at a time): the MOVO handoff then runs 21.9 s instead of 32.3, but plans in about
   /// 5.5 ms instead of 2.3 (see the README).
   bool overlap = false;
+  /// Where the plan starts, when not from every arm at home with the object where the
+  /// World has it: what the execution monitor replans from after a run stopped.
+  struct Start
+  {
+    /// By World arm, its joint positions [rad or m]; the arms not named start at home.
+    std::map<std::size_t, std::vector<double>> joints;
+    /// The World arm that holds the object, or -1 (the object where the World has it).
+    /// The plan then goes on from there: no pick, the sequence from the holder, the
+    /// object first lifted straight off what it rests on (when it rests on something).
+    int holder = -1;
+    Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();  ///< the object in the holder's tool frame
+  };
+  Start start;
   /// When set, called as the plan enters each stage, with its name: "arm sequence",
   /// "pick by <arm>", "handoff <giver> -> <receiver>", "place by <arm>" (and planTasks
   /// "task <name>" before each task's).

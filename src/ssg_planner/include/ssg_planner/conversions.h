@@ -6,6 +6,7 @@
 #include <geometry_msgs/Pose.h>
 #include <geometry_msgs/Transform.h>
 #include <ros/time.h>
+#include <sensor_msgs/JointState.h>
 #include <ssg_msgs/ArmSequence.h>
 #include <ssg_msgs/ManipulationPlan.h>
 #include <ssg_msgs/MeetPoint.h>
@@ -78,6 +79,13 @@ trajectory_msgs::JointTrajectory toMsg(const Trajectory& trajectory, const std::
 Trajectory fromMsg(const trajectory_msgs::JointTrajectory& msg);
 /// A task plan as a message: arm ids from @p world, one JointTrajectory per leg.
 ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& plan);
+/// Where a plan starts (ManipulationOptions::Start) from a PlanTransfer goal's fields:
+/// @p joints named "<robot>/<joint>" (an arm with none of its joints named stays at
+/// home), @p holder an arm id or empty, @p grasp the object in the holder's tip frame.
+/// @return false (why in @p error, naming the joint or field) on an unknown name, an arm
+/// given only some of its joints, a joint named twice, or a non-finite value.
+bool startFromMsg(const World& world, const sensor_msgs::JointState& joints, const std::string& holder,
+                  const geometry_msgs::Pose& grasp, ManipulationOptions::Start& start, std::string& error);
 /// The ssg_msgs/ResultCode value of a task code.
 int resultCode(TaskCode code);
 

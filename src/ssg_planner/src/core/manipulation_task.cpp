@@ -60,9 +60,11 @@ private:
   // The stages, in order. Each is false when the plan fails there, with fail()'s code
   // and message.
   bool prepare();       ///< the object and its goal
+  bool applyStart();    ///< ManipulationOptions::start: the arms, and the object when held
   bool findSequence();  ///< stage 1: arm sets and arm sequence on the graph
   bool startsClear();   ///< every arm of the sequence starts clear
   bool pick();          ///< stage 2 from here: the first arm grasps and lifts the object
+  bool takeHeld();      ///< or, held at the start, its holder lifts it off what it rests on
   bool handoff(std::size_t k);
   bool place();
   bool fail(TaskCode code, std::string message);
@@ -141,7 +143,8 @@ ManipulationPlanner::Task::Task(ManipulationPlanner& planner, const std::string&
 
 TaskPlan ManipulationPlanner::Task::run()
 {
-  bool ok = prepare() && findSequence() && startsClear() && pick();
+  bool ok = prepare() && applyStart() && findSequence() && startsClear() &&
+            (opt_.start.holder >= 0 ? takeHeld() : pick());
   for (std::size_t k = 0; ok && k + 1 < tp_.sequence.size(); ++k)
     ok = handoff(k);
   if (ok && place())
@@ -570,13 +573,53 @@ bool ManipulationPlanner::Task::prepare()
   return true;
 }
 
+bool ManipulationPlanner::Task::applyStart()
+{
+  const ManipulationOptions::Start& st = opt_.start;
+  const std::size_t n_arms = world_.arms().size();
+  for (const auto& [a, q] : st.joints)
+  {
+    if (a >= n_arms)
+      return fail(TaskCode::INVALID_INPUT, "start: no arm " + std::to_string(a) + " (the world has " +
+                                               std::to_string(n_arms) + ")");
+    const auto& chain = *world_.arms()[a].chain;
+    const std::string& id = world_.arms()[a].id;
+    if (q.size() != chain.dof())
+      return fail(TaskCode::INVALID_INPUT, "start: arm " + id + " has " + std::to_string(chain.dof()) +
+                                               " joints, given " + std::to_string(q.size()));
+    for (std::size_t j = 0; j < q.size(); ++j)
+      if (!std::isfinite(q[j]))
+        return fail(TaskCode::INVALID_INPUT, "start: joint " + chain.jointNames()[j] + " of " + id + " is not finite");
+    cw_.setConfiguration(collision_arm_[a], q);
+  }
+  if (st.holder < 0)
+    return true;
+  if (static_cast<std::size_t>(st.holder) >= n_arms)
+    return fail(TaskCode::INVALID_INPUT, "start: no holder arm " + std::to_string(st.holder));
+  if (!st.grasp.matrix().allFinite())
+    return fail(TaskCode::INVALID_INPUT, "start: the grasp is not finite");
+  const int c = collision_arm_[static_cast<std::size_t>(st.holder)];
+  start_pose_ = cw_.toolPose(c, cw_.configuration(c)) * st.grasp;
+  tp_.object_start = tp_.object_end = start_pose_;
+  // In its gripper (taken there by takeHeld, after the start checks).
+  cw_.removeObject(object_);
+  cw_.addObject(Obstacle{object_, body_->shape, start_pose_});
+  return true;
+}
+
 bool ManipulationPlanner::Task::findSequence()
 {
-  // Stage 1: arm sets and arm sequence on the graph (Algorithm 2, lines 1-5).
+  // Stage 1: arm sets and arm sequence on the graph (Algorithm 2, lines 1-5); from the
+  // holder when the object is held at the start.
   stage("arm sequence");
   const auto t_seq = Clock::now();
+  SequenceExclusions without = without_;
+  if (opt_.start.holder >= 0)
+    for (int a = 0; a < static_cast<int>(world_.arms().size()); ++a)
+      if (a != opt_.start.holder)
+        without.init.push_back(a);
   const ArmSequence seq = shortestSequence(world_.graph(), start_pose_.translation(), goal_.translation(),
-                                           world_.searchMethod(), &without_);
+                                           world_.searchMethod(), &without);
   tp_.t_sequence = ms(t_seq, Clock::now());
   switch (seq.status)
   {
@@ -758,6 +801,29 @@ bool ManipulationPlanner::Task::pick()
     allowSupports(sup, false);
   }
   holding_ = grasp_first;
+  return true;
+}
+
+bool ManipulationPlanner::Task::takeHeld()
+{
+  const std::size_t first = static_cast<std::size_t>(tp_.sequence.front());
+  stage("carry by " + world_.arms()[first].id);
+  holding_ = opt_.start.grasp;
+  cw_.attach(collision_arm_[first], object_, body_->shape, holding_);
+  const auto sup = supports(start_pose_);
+  if (sup.empty() || planar(first))
+    return true;
+  // Stopped while it lifted the object (or before): off its support as pick() lifts it.
+  PlanResult r;
+  std::vector<double> q_up;
+  const std::vector<double> q = cw_.configuration(collision_arm_[first]);
+  allowSupports(sup, true);
+  if (!shifted(first, q, Eigen::Vector3d::UnitZ(), q_up, {0.20}) && !above(first, q, q_up))
+    return fail(TaskCode::NO_IK_SOLUTION, world_.arms()[first].id + " cannot lift " + object_);
+  if (!move(first, q_up, r))
+    return fail(taskCode(r.code), world_.arms()[first].id + " lift: " + r.message);
+  addLeg(first, Leg::TRANSFER, "lift", r, holding_);
+  allowSupports(sup, false);
   return true;
 }
 

@@ -3,6 +3,7 @@
 #include <shape_msgs/SolidPrimitive.h>
 #include <ssg_msgs/ResultCode.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -300,8 +301,97 @@ ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& tp)
     l.trajectory = toMsg(leg.trajectory, world.scene().robots[world.arms()[leg.arm].robot].name + "/");
     m.legs.push_back(l);
   }
+  for (const auto& e : tp.events)
+  {
+    ssg_msgs::GraspEvent ev;
+    ev.arm = world.arms()[e.arm].id;
+    ev.kind = e.kind == GraspEvent::GRASP ? ssg_msgs::GraspEvent::GRASP : ssg_msgs::GraspEvent::RELEASE;
+    ev.time = e.time;
+    m.events.push_back(ev);
+  }
+  std::stable_sort(m.events.begin(), m.events.end(),
+                   [](const ssg_msgs::GraspEvent& a, const ssg_msgs::GraspEvent& b) {
+                     return a.time < b.time || (a.time == b.time && a.kind == ssg_msgs::GraspEvent::GRASP &&
+                                                b.kind == ssg_msgs::GraspEvent::RELEASE);
+                   });
   m.planning_time = tp.t_total / 1000.0;
   return m;
+}
+
+bool startFromMsg(const World& world, const sensor_msgs::JointState& joints, const std::string& holder,
+                  const geometry_msgs::Pose& grasp, ManipulationOptions::Start& start, std::string& error)
+{
+  start = ManipulationOptions::Start();
+  if (joints.name.size() != joints.position.size())
+  {
+    error = "start: " + std::to_string(joints.name.size()) + " names but " + std::to_string(joints.position.size()) +
+            " positions";
+    return false;
+  }
+  std::map<std::string, double> given;
+  for (std::size_t i = 0; i < joints.name.size(); ++i)
+  {
+    if (!std::isfinite(joints.position[i]))
+    {
+      error = "start: joint " + joints.name[i] + " is not finite";
+      return false;
+    }
+    if (!given.emplace(joints.name[i], joints.position[i]).second)
+    {
+      error = "start: joint " + joints.name[i] + " is named twice";
+      return false;
+    }
+  }
+  std::set<std::string> known;  // every arm joint, "<robot>/<joint>"
+  for (const auto& arm : world.arms())
+    for (const auto& j : arm.chain->jointNames())
+      known.insert(world.scene().robots[arm.robot].name + "/" + j);
+  for (const auto& [name, _] : given)
+    if (!known.count(name))
+    {
+      error = "start: no arm joint " + name + " in the scene";
+      return false;
+    }
+  for (std::size_t a = 0; a < world.arms().size(); ++a)
+  {
+    const auto& arm = world.arms()[a];
+    const std::string prefix = world.scene().robots[arm.robot].name + "/";
+    std::vector<double> q;
+    std::string missing;
+    for (const auto& j : arm.chain->jointNames())
+    {
+      const auto it = given.find(prefix + j);
+      if (it == given.end())
+        missing = prefix + j;
+      else
+        q.push_back(it->second);
+    }
+    if (q.empty())
+      continue;
+    if (!missing.empty())
+    {
+      error = "start: arm " + arm.id + " is given some of its joints but not " + missing;
+      return false;
+    }
+    start.joints[a] = std::move(q);
+  }
+  if (holder.empty())
+    return true;
+  for (std::size_t a = 0; a < world.arms().size(); ++a)
+    if (world.arms()[a].id == holder)
+      start.holder = static_cast<int>(a);
+  if (start.holder < 0)
+  {
+    error = "holder: no arm " + holder + " in the scene";
+    return false;
+  }
+  std::string why;
+  if (!fromMsg(grasp, start.grasp, why))
+  {
+    error = "grasp: " + why;
+    return false;
+  }
+  return true;
 }
 
 int resultCode(TaskCode c)

@@ -274,6 +274,8 @@ void TransferPlannerNode::plan(GoalHandle gh)
   ManipulationOptions o;
   if (!optionsFrom(*goal, o, why))
     return reject(ssg_msgs::ResultCode::INVALID_INPUT, why);
+  if (!startFromMsg(*world_, goal->start, goal->holder, goal->grasp, o.start, why))
+    return reject(ssg_msgs::ResultCode::INVALID_INPUT, why);
   o.motion.canceled = [this] { return cancel_active_.load(); };
   o.progress = [&gh](const std::string& stage) { publishStage<ssg_msgs::PlanTransferFeedback>(gh, stage); };
   TaskPlan tp = planner().plan(goal->object, target, o);
