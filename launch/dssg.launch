@@ -5,6 +5,7 @@
   <arg name="scene" doc="absolute path of the scene file"/>
   <arg name="robots_dir" default="" doc="robot models; empty: config/robots next to the scene"/>
   <arg name="gui" default="false" doc="start RViz"/>
+  <arg name="rviz_config" default="$(dirname)/../config/ssg.rviz"/>
   <arg name="update_rate" default="10.0" doc="how often mobile bases are looked up in tf [Hz]"/>
   <arg name="obstacles_from_scene" default="true" doc="publish the scene's bodies on obstacles"/>
   <arg name="planner" default="true" doc="start the transfer planner (action plan_transfer)"/>
@@ -29,5 +30,5 @@
     <param name="remote_arm_planners" value="$(arg remote_arm_planners)"/>
   </node>
 
-  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(dirname)/../config/ssg.rviz"/>
+  <node if="$(arg gui)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
 </launch>

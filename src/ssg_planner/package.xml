@@ -14,6 +14,8 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>actionlib</depend>
   <depend>roscpp</depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>actionlib_msgs</exec_depend>
   <depend>trajectory_msgs</depend>
   <depend>ssg_msgs</depend>
   <depend>std_msgs</depend>

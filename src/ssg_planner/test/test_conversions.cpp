@@ -299,7 +299,13 @@ TEST(Conversions, AStartStateNamesWhatIsWrongWithIt)
   refused(js, "fanuc_c/arm", "holder: no arm fanuc_c/arm");
   auto bad = js;
   bad.name[0] = "fanuc_b/joint_9";
-  refused(bad, "", "no arm joint fanuc_b/joint_9");
+  refused(bad, "", "some of its joints but not fanuc_b/joint_1");
+  // Other joints (a gripper's, say) are left out.
+  bad = js;
+  bad.name.push_back("fanuc_b/finger_joint");
+  bad.position.push_back(0.01);
+  EXPECT_TRUE(ssg::startFromMsg(world, bad, "", grasp, st, why)) << why;
+  EXPECT_EQ(st.joints.size(), 1u);
   bad = js;
   bad.position[2] = std::nan("");
   refused(bad, "", "joint fanuc_b/joint_3 is not finite");

@@ -206,7 +206,7 @@ TEST(SimWorld, ContactsNameTheLinksAndBodies)
   EXPECT_THROW(sim.bodyPose("intruder"), ssg_sim::SimError);
 }
 
-// The scene's scripted disturbances: the MOVO drives, a box falls in.
+// The scene's scripted disturbances: the MOVO drives to its new pose, a box falls in.
 TEST(SimWorld, DisturbancesMoveBasesAndAddObstacles)
 {
   const ssg::World& w = world("grocery_four_arms");
@@ -214,13 +214,24 @@ TEST(SimWorld, DisturbancesMoveBasesAndAddObstacles)
   ASSERT_FALSE(w.scene().disturbances.empty());
   const int movo = sim.robotIndex("movo");
   const Eigen::Isometry3d before = sim.linkPose("movo/left_ee_link");
+  const Eigen::Isometry3d base0 = sim.basePose(movo);
   for (const auto& d : w.scene().disturbances)
     sim.apply(d);
+  // The base drives there at SimOptions::base_speed (0.2 m/s), not at once.
+  ASSERT_TRUE(sim.baseDriving(static_cast<std::size_t>(movo)));
+  sim.step(50);  // 0.1 s
+  const double went = (sim.basePose(movo).translation() - base0.translation()).norm();
+  EXPECT_GT(went, 0.0);
+  EXPECT_LT(went, 0.2 * 0.1 + 1e-6);
+  for (int k = 0; k < 10000 && sim.baseDriving(static_cast<std::size_t>(movo)); ++k)
+    sim.step(50);
+  EXPECT_FALSE(sim.baseDriving(static_cast<std::size_t>(movo)));
   for (const auto& d : w.scene().disturbances)
   {
     if (d.action == ssg::DisturbanceSpec::MOVE_BASE)
     {
       EXPECT_LT((sim.basePose(movo).translation() - d.pose.translation()).norm(), 1e-9);
+      EXPECT_LT(Eigen::AngleAxisd(sim.basePose(movo).linear().transpose() * d.pose.linear()).angle(), 1e-6);
       EXPECT_GT((sim.linkPose("movo/left_ee_link").translation() - before.translation()).norm(), 0.01);
     }
     if (d.action == ssg::DisturbanceSpec::ADD_OBSTACLE)

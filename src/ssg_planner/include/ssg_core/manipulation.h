@@ -186,6 +186,13 @@ public:
   /// How far behind World arm @p i's tool point, along its approach axis, its gripper's
   /// palm begins [m]: an object deeper than that from its axis is held off the axis.
   double palmGap(std::size_t i) const { return palm_gap_.at(i); }
+  /// How far ahead of World arm @p a's tool point, along its approach axis, an object of
+  /// @p shape held as @p tool_in_object (the tool in the object frame, the object on
+  /// its axis) must be so that it touches none of the gripper's links as they stand (the
+  /// open fingers, the palm), from @p at_least on, in 2 mm steps to 10 cm more [m]; at
+  /// least when nothing clears it. Cached per arm, shape and grasp.
+  double clearOfGripper(std::size_t a, const Shape& shape, const Eigen::Isometry3d& tool_in_object,
+                        double at_least) const;
   const World& world() const { return world_; }
 
 private:
@@ -214,6 +221,7 @@ private:
   std::vector<std::vector<double>> home_;
   std::vector<Eigen::Vector3d> approach_;
   std::vector<double> palm_gap_;
+  mutable std::map<std::vector<double>, double> clear_of_gripper_;  // clearOfGripper's, by arm, shape, grasp
   CollisionWorld::AllowedSnapshot allowed_;
   MotionPlanner motion_;
 };

@@ -80,10 +80,12 @@ Trajectory fromMsg(const trajectory_msgs::JointTrajectory& msg);
 /// A task plan as a message: arm ids from @p world, one JointTrajectory per leg.
 ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& plan);
 /// Where a plan starts (ManipulationOptions::Start) from a PlanTransfer goal's fields:
-/// @p joints named "<robot>/<joint>" (an arm with none of its joints named stays at
-/// home), @p holder an arm id or empty, @p grasp the object in the holder's tip frame.
-/// @return false (why in @p error, naming the joint or field) on an unknown name, an arm
-/// given only some of its joints, a joint named twice, or a non-finite value.
+/// @p joints named "<robot>/<joint>" (a whole /joint_states will do: the names that are
+/// no arm's joints, fingers or a head, are left out; an arm with none of its joints
+/// named stays at home), @p holder an arm id or empty, @p grasp the object in the
+/// holder's tip frame. @return false (why in @p error, naming the joint or field) on an
+/// arm given only some of its joints, a joint named twice, a non-finite value, or an
+/// unknown holder.
 bool startFromMsg(const World& world, const sensor_msgs::JointState& joints, const std::string& holder,
                   const geometry_msgs::Pose& grasp, ManipulationOptions::Start& start, std::string& error);
 /// The ssg_msgs/ResultCode value of a task code.

@@ -4,6 +4,7 @@
 #include "ssg_core/manipulation.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "stopwatch.h"
 
@@ -136,6 +137,42 @@ void ManipulationPlanner::build()
   for (const auto& o : s.objects)
     collision_->addObject(Obstacle{o.name, o.shape, world_.objectPose(o.name)});
   allowed_ = collision_->allowedSnapshot();
+}
+
+double ManipulationPlanner::clearOfGripper(std::size_t a, const Shape& shape, const Eigen::Isometry3d& tool_in_object,
+                                           double at_least) const
+{
+  std::vector<double> key{static_cast<double>(a), static_cast<double>(shape.type), at_least};
+  key.insert(key.end(), shape.dimensions.begin(), shape.dimensions.end());
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j)
+      key.push_back(std::round(tool_in_object.matrix()(i, j) * 1e6) / 1e6);
+  const auto hit = clear_of_gripper_.find(key);
+  if (hit != clear_of_gripper_.end())
+    return hit->second;
+  const CollisionWorld& cw = *collision_;
+  const int c = collision_arm_.at(a);
+  const auto grippers = cw.gripperOwners(c);
+  // The gripper's links stand rigid in the tool frame: where the arm is does not matter.
+  const Eigen::Isometry3d tool = cw.toolPose(c, cw.configuration(c));
+  const Eigen::Vector3d ahead = tool_in_object.linear() * approach_.at(a);  // the approach, object frame
+  const auto touches = [&](double k) {
+    Eigen::Isometry3d t = tool_in_object;
+    t.translation() -= k * ahead;
+    for (const auto& h : cw.shapeContacts(shape, tool * t.inverse()))
+      if (std::find(grippers.begin(), grippers.end(), h) != grippers.end())
+        return true;
+    return false;
+  };
+  double k = at_least;
+  for (double x = at_least; x <= at_least + 0.1 + 1e-9; x += 0.002)
+    if (!touches(x))
+    {
+      k = x;
+      break;
+    }
+  clear_of_gripper_[key] = k;
+  return k;
 }
 
 Eigen::Isometry3d ManipulationPlanner::basePose(std::size_t r) const

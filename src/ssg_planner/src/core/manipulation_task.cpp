@@ -240,7 +240,12 @@ Eigen::Isometry3d ManipulationPlanner::Task::toolInObject(std::size_t a, double 
   const Eigen::Vector3d z = sigma * Eigen::Vector3d::UnitZ();
   object_axes << dir, z, dir.cross(z);
   t.linear() = object_axes * tool_axes.inverse();
-  t.translation() = Eigen::Vector3d(0, 0, s) - std::max(0.0, halfDepth(dir) - palm_gap_[a]) * dir;
+  t.translation() = Eigen::Vector3d(0, 0, s);
+  // As far ahead of the tool point as keeps the object clear of the palm and of the open
+  // fingers (measured: the MOVO's knuckles stand off the axis, ahead of its palm; a
+  // pringles can held on the axis was pushed 2.9 cm by them as the gripper came on).
+  const double k = planner_.clearOfGripper(a, body_->shape, t, std::max(0.0, halfDepth(dir) - palm_gap_[a]));
+  t.translation() -= k * dir;
   return t;
 }
 

@@ -342,16 +342,6 @@ bool startFromMsg(const World& world, const sensor_msgs::JointState& joints, con
       return false;
     }
   }
-  std::set<std::string> known;  // every arm joint, "<robot>/<joint>"
-  for (const auto& arm : world.arms())
-    for (const auto& j : arm.chain->jointNames())
-      known.insert(world.scene().robots[arm.robot].name + "/" + j);
-  for (const auto& [name, _] : given)
-    if (!known.count(name))
-    {
-      error = "start: no arm joint " + name + " in the scene";
-      return false;
-    }
   for (std::size_t a = 0; a < world.arms().size(); ++a)
   {
     const auto& arm = world.arms()[a];

@@ -8,7 +8,8 @@
 /// Private parameters: ~scene (required), ~robots_dir, ~real_time_factor (1: real
 /// time; 0: as fast as it can), ~publish_rate (joint states, tf, ground truth per
 /// simulated second; 50), ~step (physics step [s]; 0.002), ~gravity (9.81; the planar
-/// scenes take 0), ~disturbances (true: the scene's scripted ones).
+/// scenes take 0), ~disturbances (true: the scene's scripted ones), ~base_speed and
+/// ~base_turn_rate (how fast a moved base drives to its new pose; 0.2 m/s, 0.5 rad/s).
 
 #include <actionlib/server/simple_action_server.h>
 #include <ros/ros.h>

@@ -38,6 +38,9 @@ struct SimOptions
   /// on the velocity error (Bullet's btMultiBodyJointMotor kp, kd).
   double position_gain = 0.2, velocity_gain = 1.0;
   double touch_distance = 0.003;  ///< a gripper touches an object nearer than this [m]
+  /// How fast a mobile base drives to a new pose (driveBase, and the MOVE_BASE
+  /// disturbance): along the straight line and about the vertical [m/s, rad/s].
+  double base_speed = 0.2, base_turn_rate = 0.5;
 };
 
 /// Two things in contact: links ("<robot>/<link>") or bodies and objects (scene names).
@@ -134,13 +137,19 @@ public:
   // ---- disturbances ---------------------------------------------------------------
   /// Puts robot @p robot's base at @p pose (world), at once.
   void moveBase(std::size_t robot, const Eigen::Isometry3d& pose);
+  /// Drives robot @p robot's base to @p pose (world) over the next steps, at
+  /// SimOptions::base_speed and base_turn_rate (position and heading arriving together);
+  /// what it holds comes with it. A new drive replaces the one under way.
+  void driveBase(std::size_t robot, const Eigen::Isometry3d& pose);
+  /// Whether robot @p robot's base is still driving.
+  bool baseDriving(std::size_t robot) const;
   /// Puts an object at @p pose, at rest (it is released first when held).
   void moveObject(const std::string& object, const Eigen::Isometry3d& pose);
   /// Adds a static body. @throws SimError when the name is taken.
   void addObstacle(const ssg::BodySpec& body);
   /// Removes a static body. @throws SimError for an unknown name.
   void removeObstacle(const std::string& name);
-  /// Carries out a scripted disturbance.
+  /// Carries out a scripted disturbance (MOVE_BASE drives the base there: driveBase).
   void apply(const ssg::DisturbanceSpec& disturbance);
 
   /// Index of robot @p name in the scene, or -1.

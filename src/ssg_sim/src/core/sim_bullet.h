@@ -15,6 +15,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,13 @@ struct RobotSim
     Eigen::Isometry3d in_body = Eigen::Isometry3d::Identity();
   };
   std::map<std::string, LinkRef> links;  ///< by URDF link name
+  /// A drive under way (driveBase): from, to, and how far along [0, 1] at what rate per s.
+  struct Drive
+  {
+    Eigen::Isometry3d from = Eigen::Isometry3d::Identity(), to = Eigen::Isometry3d::Identity();
+    double s = 0.0, rate = 0.0;
+  };
+  std::optional<Drive> drive;
 };
 
 struct JointSim

@@ -491,9 +491,23 @@ void SimWorld::step(int n)
   {
     // the arms' controllers hold them against gravity (as the real robots' do); the
     // objects they carry still weigh on them
-    for (auto& rs : im.robots)
+    for (std::size_t r = 0; r < im.robots.size(); ++r)
+    {
+      RobotSim& rs = im.robots[r];
       for (int k = 0; k < rs.mb->getNumLinks(); ++k)
         rs.mb->addLinkForce(k, btVector3(0, 0, options_.gravity * rs.mb->getLinkMass(k)));
+      if (rs.drive)
+      {
+        RobotSim::Drive& d = *rs.drive;
+        d.s = std::min(1.0, d.s + d.rate * options_.step);
+        Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+        x.translation() = (1.0 - d.s) * d.from.translation() + d.s * d.to.translation();
+        x.linear() = Eigen::Quaterniond(d.from.linear()).slerp(d.s, Eigen::Quaterniond(d.to.linear())).toRotationMatrix();
+        rs.mb->setBaseWorldTransform(toBt(x));
+        if (d.s >= 1.0)
+          rs.drive.reset();
+      }
+    }
     im.dynamics->stepSimulation(options_.step, 0, options_.step);
     im.time += options_.step;
     ++im.steps;
@@ -747,6 +761,25 @@ void SimWorld::moveBase(std::size_t robot, const Eigen::Isometry3d& pose)
   im.updateKinematics(static_cast<int>(robot));
 }
 
+void SimWorld::driveBase(std::size_t robot, const Eigen::Isometry3d& pose)
+{
+  Impl& im = *impl_;
+  if (robot >= im.robots.size())
+    throw SimError("no robot " + std::to_string(robot));
+  if (!pose.matrix().allFinite())
+    throw SimError("the base pose is not finite");
+  RobotSim::Drive d;
+  d.from = toEigen(im.robots[robot].mb->getBaseWorldTransform());
+  d.to = pose;
+  const double dist = (d.to.translation() - d.from.translation()).norm();
+  const double turn = Eigen::AngleAxisd(d.from.linear().transpose() * d.to.linear()).angle();
+  const double duration = std::max({dist / options_.base_speed, turn / options_.base_turn_rate, options_.step});
+  d.rate = 1.0 / duration;
+  im.robots[robot].drive = d;
+}
+
+bool SimWorld::baseDriving(std::size_t robot) const { return impl_->robots.at(robot).drive.has_value(); }
+
 void SimWorld::moveObject(const std::string& object, const Eigen::Isometry3d& pose)
 {
   Impl& im = *impl_;
@@ -792,7 +825,7 @@ void SimWorld::apply(const ssg::DisturbanceSpec& d)
       const int r = robotIndex(d.target);
       if (r < 0)
         throw SimError("no robot '" + d.target + "'");
-      moveBase(static_cast<std::size_t>(r), d.pose);
+      driveBase(static_cast<std::size_t>(r), d.pose);
       break;
     }
     case ssg::DisturbanceSpec::MOVE_OBJECT:

@@ -26,6 +26,10 @@ SimOptions simOptions(const ros::NodeHandle& pnh)
     throw std::runtime_error("parameter ~step must be in (0, 0.01] s, got " + std::to_string(o.step));
   if (!std::isfinite(o.gravity))
     throw std::runtime_error("parameter ~gravity must be finite");
+  pnh.param("base_speed", o.base_speed, o.base_speed);
+  pnh.param("base_turn_rate", o.base_turn_rate, o.base_turn_rate);
+  if (!(o.base_speed > 0.0 && std::isfinite(o.base_speed)) || !(o.base_turn_rate > 0.0 && std::isfinite(o.base_turn_rate)))
+    throw std::runtime_error("parameters ~base_speed and ~base_turn_rate must be finite and > 0");
   return o;
 }
 

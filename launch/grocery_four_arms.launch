@@ -1,0 +1,33 @@
+<launch>
+  <!-- The grocery_four_arms scene in the simulator (launch/scene.launch), with its arms' planner
+       nodes when remote_arm_planners:=true.
+       roslaunch launch/grocery_four_arms.launch gui:=true -->
+  <arg name="gui" default="false"/>
+  <arg name="real_time_factor" default="1.0"/>
+  <arg name="disturbances" default="true"/>
+  <arg name="remote_arm_planners" default="false"/>
+  <arg name="scene" default="$(dirname)/../config/scenes/grocery_four_arms.yaml"/>
+  <include file="$(dirname)/scene.launch">
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="gui" value="$(arg gui)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="disturbances" value="$(arg disturbances)"/>
+    <arg name="remote_arm_planners" value="$(arg remote_arm_planners)"/>
+  </include>
+  <include if="$(arg remote_arm_planners)" file="$(dirname)/arm_planner.launch">
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="arm" value="fanuc_a/arm"/>
+  </include>
+  <include if="$(arg remote_arm_planners)" file="$(dirname)/arm_planner.launch">
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="arm" value="fanuc_b/arm"/>
+  </include>
+  <include if="$(arg remote_arm_planners)" file="$(dirname)/arm_planner.launch">
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="arm" value="movo/right"/>
+  </include>
+  <include if="$(arg remote_arm_planners)" file="$(dirname)/arm_planner.launch">
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="arm" value="movo/left"/>
+  </include>
+</launch>
