@@ -42,6 +42,11 @@ struct Tag
   int arm_group = -1; ///< LINK: the world arm the body belongs to (-1: the robot's own body)
   bool object = false; ///< BODY: a scene object (movable), not a static body
   int held_by = -1;   ///< BODY: the world arm that holds it (its links do not collide with it), or -1
+  /// LINK: part of a gripper without fingers (the planar arms' last link), the thesis's
+  /// abstract end effector: it holds what it touches and, as the planners model it,
+  /// passes into the objects it takes, and into another such gripper while one of them
+  /// holds (both hold the object at their tool points at a handoff)
+  bool rigid_gripper = false;
 };
 
 /// One rigid part of a robot: a URDF link with the links fixed to it.
@@ -137,6 +142,9 @@ struct SimWorld::Impl
   void updateKinematics(int r);
   /// The tag of a collision object (null for one without).
   const Tag* tagOf(const btCollisionObject* o) const;
+  /// A gripper without fingers holds or lets go: its links' pairs are filtered anew (two
+  /// such grippers pass into each other while one holds, as at a planar handoff).
+  void refreshRigidGripper(std::size_t arm);
   /// Keeps @p t; @return its index (a collision object's user index).
   int addTag(Tag t);
   /// Adds a scene body: an object (mass, friction, never asleep) or a static body.

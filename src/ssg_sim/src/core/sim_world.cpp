@@ -136,10 +136,17 @@ struct PairFilter : btOverlapFilterCallback
     const Tag* tb = impl->tagOf(static_cast<const btCollisionObject*>(b->m_clientObject));
     if (!ta || !tb)
       return true;
+    if (ta->kind == Tag::LINK && tb->kind == Tag::LINK && ta->rigid_gripper && tb->rigid_gripper &&
+        ta->arm_group != tb->arm_group &&
+        (impl->grippers.at(ta->arm_group).hold || impl->grippers.at(tb->arm_group).hold))
+      return false;  // two grippers without fingers at a handoff (both hold the object at their tips)
     if (ta->kind == Tag::LINK && tb->kind == Tag::LINK && ta->robot == tb->robot)
       // within one robot, only two different arms collide (an arm's links overlap at
       // their joints, and the arms' mounts overlap the torso)
       return ta->arm_group >= 0 && tb->arm_group >= 0 && ta->arm_group != tb->arm_group;
+    if ((ta->kind == Tag::LINK && ta->rigid_gripper && tb->object) ||
+        (tb->kind == Tag::LINK && tb->rigid_gripper && ta->object))
+      return false;
     if (ta->kind == Tag::LINK && tb->kind == Tag::BODY && tb->held_by >= 0)
       return ta->arm_group != tb->held_by;
     if (tb->kind == Tag::LINK && ta->kind == Tag::BODY && ta->held_by >= 0)
@@ -433,6 +440,10 @@ SimWorld::SimWorld(const ssg::World& world, const SimOptions& options)
         }
       }
     }
+    if (g.fingers.empty())
+      for (int k : g.bodies)
+        if (rs.bodies[k].collider)
+          im.tags[rs.bodies[k].collider->getUserIndex()]->rigid_gripper = true;
   }
 
   // ---- home configuration ----------------------------------------------------------------
@@ -692,6 +703,7 @@ void SimWorld::attach(std::size_t arm, const std::string& object)
     setJointTarget(j, q[j]);
   im.tags[rb->getUserIndex()]->held_by = static_cast<int>(arm);
   im.dynamics->refreshBroadphaseProxy(rb);
+  im.refreshRigidGripper(arm);
 }
 
 void SimWorld::release(std::size_t arm)
@@ -711,6 +723,17 @@ void SimWorld::release(std::size_t arm)
       tag.held_by = static_cast<int>(a);
   g.state.held.clear();
   im.dynamics->refreshBroadphaseProxy(rb);
+  im.refreshRigidGripper(arm);
+}
+
+void SimWorld::Impl::refreshRigidGripper(std::size_t arm)
+{
+  const GripperSim& g = grippers.at(arm);
+  if (!g.fingers.empty())
+    return;
+  for (int k : g.bodies)
+    if (robots[g.robot].bodies[k].collider)
+      dynamics->refreshBroadphaseProxy(robots[g.robot].bodies[k].collider.get());
 }
 
 namespace
