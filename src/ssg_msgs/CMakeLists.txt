@@ -8,6 +8,7 @@ add_message_files(FILES
   ArmNode.msg
   ArmSequence.msg
   BodyStates.msg
+  Contacts.msg
   GraspEvent.msg
   HeldObject.msg
   ManipulationLeg.msg

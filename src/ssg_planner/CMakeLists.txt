@@ -21,6 +21,11 @@ find_package(ompl REQUIRED)
 find_package(NLopt REQUIRED)
 
 catkin_python_setup()
+# $(env SSG_TOP) in the launch files and tests: the repository's top, symlinks resolved
+# (catkin_ws/src links to ../src, and roslaunch folds "src/pkg/../.." without them).
+get_filename_component(SSG_PKG_REAL ${CMAKE_CURRENT_SOURCE_DIR} REALPATH)
+get_filename_component(SSG_TOP_REAL ${SSG_PKG_REAL}/../.. ABSOLUTE)
+catkin_add_env_hooks(50.ssg_top SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
 
 catkin_python_setup()
 

@@ -9,7 +9,9 @@
 /// time; 0: as fast as it can), ~publish_rate (joint states, tf, ground truth per
 /// simulated second; 50), ~step (physics step [s]; 0.002), ~gravity (9.81; the planar
 /// scenes take 0), ~disturbances (true: the scene's scripted ones), ~base_speed and
-/// ~base_turn_rate (how fast a moved base drives to its new pose; 0.2 m/s, 0.5 rad/s).
+/// ~base_turn_rate (how fast a moved base drives to its new pose; 0.2 m/s, 0.5 rad/s),
+/// ~contact_depth (0.001 m: arm contacts deeper than this go on ~arm_contacts,
+/// ssg_msgs/Contacts, for tests).
 
 #include <actionlib/server/simple_action_server.h>
 #include <ros/ros.h>
@@ -18,8 +20,10 @@
 #include <ssg_msgs/GripperAction.h>
 #include <tf2_ros/transform_broadcaster.h>
 
+#include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "ssg_core/world.h"
@@ -66,7 +70,8 @@ private:
   void onGripperGoal(std::size_t arm);
   void onGripperCancel(std::size_t arm);
   bool onDisturb(ssg_msgs::Disturb::Request& req, ssg_msgs::Disturb::Response& res);
-  /// After a physics step: the followers, the grippers, the scripted disturbances.
+  /// After a physics step: the followers, the grippers, the scripted disturbances, the
+  /// arm contacts.
   void afterStep();
   void finishTrajectory(std::size_t arm);
   void gripperStep(std::size_t arm);
@@ -81,7 +86,9 @@ private:
   std::vector<std::pair<std::size_t, Event>> events_;
   std::vector<std::size_t> pending_disturbances_;  ///< indices into the scene's, in time order
   double real_time_factor_ = 1.0, publish_period_ = 0.02, last_publish_ = -1.0;
-  ros::Publisher clock_pub_, joint_pub_, truth_pub_;
+  double contact_depth_ = 0.001;
+  std::map<std::pair<std::string, std::string>, double> contacts_;  ///< arm contacts since the last publication
+  ros::Publisher clock_pub_, joint_pub_, truth_pub_, contacts_pub_;
   ros::ServiceServer disturb_srv_;
   tf2_ros::TransformBroadcaster tf_;
 };

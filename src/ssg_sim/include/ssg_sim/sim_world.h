@@ -133,6 +133,8 @@ public:
   /// The first contact deeper than @p depth between a link of world arm @p arm and
   /// anything but an object (another arm, a robot, a static body), or none.
   std::optional<Contact> collision(std::size_t arm, double depth) const;
+  /// Every contact deeper than @p depth between an arm's link and anything but an object.
+  std::vector<Contact> armContacts(double depth) const;
 
   // ---- disturbances ---------------------------------------------------------------
   /// Puts robot @p robot's base at @p pose (world), at once.

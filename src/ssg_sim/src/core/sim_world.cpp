@@ -775,6 +775,18 @@ std::optional<Contact> SimWorld::collision(std::size_t arm, double depth) const
   return out;
 }
 
+std::vector<Contact> SimWorld::armContacts(double depth) const
+{
+  std::vector<Contact> out;
+  impl_->forEachContact(-depth, [&](const Tag& a, const Tag& b, double distance, const btVector3& point) {
+    const bool arm_a = a.kind == Tag::LINK && a.arm_group >= 0, arm_b = b.kind == Tag::LINK && b.arm_group >= 0;
+    if (distance >= -depth || !(arm_a || arm_b) || a.object || b.object)
+      return;
+    out.push_back(makeContact(a, b, distance, point));
+  });
+  return out;
+}
+
 void SimWorld::moveBase(std::size_t robot, const Eigen::Isometry3d& pose)
 {
   Impl& im = *impl_;

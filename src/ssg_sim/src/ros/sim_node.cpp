@@ -4,6 +4,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <ssg_msgs/BodyStates.h>
+#include <ssg_msgs/Contacts.h>
 #include <ssg_msgs/ObstacleArray.h>
 
 #include <algorithm>
@@ -75,6 +76,10 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   truth_pub_ = pnh_.advertise<ssg_msgs::BodyStates>("ground_truth", 10);
+  contacts_pub_ = pnh_.advertise<ssg_msgs::Contacts>("arm_contacts", 10);
+  pnh_.param("contact_depth", contact_depth_, contact_depth_);
+  if (!(contact_depth_ >= 0.0 && std::isfinite(contact_depth_)))
+    throw std::runtime_error("parameter ~contact_depth must be finite and >= 0");
   disturb_srv_ = pnh_.advertiseService("disturb", &SimNode::onDisturb, this);
 
   arms_.resize(world_.arms().size());
@@ -169,6 +174,11 @@ void SimNode::afterStep()
     if (arms_[a].gripper->isActive())
       gripperStep(a);
   }
+  for (const auto& c : sim_->armContacts(contact_depth_))
+  {
+    double& deepest = contacts_[{c.a, c.b}];
+    deepest = std::max(deepest, c.depth);
+  }
   const auto& ds = world_.scene().disturbances;
   while (!pending_disturbances_.empty() && ds[pending_disturbances_.front()].t <= sim_->time())
   {
@@ -227,6 +237,19 @@ void SimNode::publish()
     truth.held_by.push_back(holder);
   }
   truth_pub_.publish(truth);
+  if (!contacts_.empty())
+  {
+    ssg_msgs::Contacts cm;
+    cm.header = truth.header;
+    for (const auto& [pair, depth] : contacts_)
+    {
+      cm.a.push_back(pair.first);
+      cm.b.push_back(pair.second);
+      cm.depth.push_back(depth);
+    }
+    contacts_pub_.publish(cm);
+    contacts_.clear();
+  }
   last_publish_ = sim_->time();
 }
 
