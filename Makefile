@@ -1,5 +1,5 @@
 # SSG: the two set-up commands of the README, and a few more.
-#   make demo   set up, build, run the main job (the D-SSG of a thesis scene)
+#   make demo   set up, build, run the main job (a handoff planned, executed in the simulator, shown in RViz, headless)
 #   make test   set up, build, run every test (gtest, pytest, rostest); non-zero on failure
 #   make bench  set up, build, run the benchmark scripts
 SHELL := /bin/bash
@@ -7,7 +7,7 @@ TOP := $(CURDIR)
 WS := $(TOP)/catkin_ws
 export PATH := $(TOP)/.venv/bin:/usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 JOBS ?= 2
-SCENE ?= config/scenes/planar_6arm.yaml
+SCENE ?= config/scenes/movo_two_tables.yaml
 CATKIN_ARGS := -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 -DCATKIN_ENABLE_TESTING=ON
 
 .PHONY: setup build demo test bench clean

@@ -1,13 +1,12 @@
 <launch>
   <!-- A scene run in the simulator: ssg_sim (simulated time on /clock), the scene's
        bodies as obstacles (until perception exists), the D-SSG, the transfer planner,
-       the execution monitor (action execute_transfer), RViz with gui:=true. The scene
+       the execution monitor (action execute_transfer), RViz with gui:=true (scene_rviz). The scene
        launch files (launch/<scene>.launch) and demo.launch include this one.
        roslaunch launch/scene.launch scene:=$(pwd)/config/scenes/movo_two_tables.yaml gui:=true -->
   <arg name="scene" doc="absolute path of the scene file"/>
   <arg name="robots_dir" default="" doc="robot models; empty: config/robots next to the scene"/>
   <arg name="gui" default="false" doc="start RViz"/>
-  <arg name="rviz_config" default="$(dirname)/../config/ssg.rviz"/>
   <arg name="real_time_factor" default="1.0" doc="simulated seconds per wall second (0: as fast as it can)"/>
   <arg name="gravity" default="9.81" doc="[m/s^2]; the planar scenes take 0 (their objects rest on nothing)"/>
   <arg name="disturbances" default="true" doc="the scene's scripted disturbances, at their times"/>
@@ -27,10 +26,13 @@
   <include file="$(dirname)/dssg.launch">
     <arg name="scene" value="$(arg scene)"/>
     <arg name="robots_dir" value="$(arg robots_dir)"/>
-    <arg name="gui" value="$(arg gui)"/>
-    <arg name="rviz_config" value="$(arg rviz_config)"/>
+    <arg name="gui" value="false"/>
     <arg name="remote_arm_planners" value="$(arg remote_arm_planners)"/>
   </include>
+
+  <!-- RViz: the robots (their tool links' trails: the executed paths), the simulated
+       world, the D-SSG, the plan (scripts/scene_rviz writes the config for the scene). -->
+  <node if="$(arg gui)" pkg="ssg_planner" type="scene_rviz" name="rviz" args="--scene $(arg scene) --robots-dir=$(arg robots_dir)"/>
 
   <node pkg="ssg_planner" type="execution_monitor_node" name="execution_monitor" output="screen">
     <param name="max_replans" value="$(arg max_replans)"/>

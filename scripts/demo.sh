@@ -1,14 +1,61 @@
 #!/usr/bin/env bash
-# The main job at this stage, with no ROS master: the D-SSG of a thesis scene with its
-# arm sequences and meet points (ssg_graph), then the MOVO two-table handoff planned
-# end to end (ssg_plan), its plan written to out/movo_two_tables_plan.json.
+# The main job, headless: a scene's first task (the MOVO two-table handoff by default)
+# planned on the D-SSG, executed in the Bullet simulator and monitored, with RViz under
+# Xvfb. Writes into $OUT (out/demo): run.json (every plan and the result), run.bag (the
+# run's topics), rviz.png (RViz after the run), launch.log; prints the summary (arm
+# sequence, meet points, planning and execution times, the object's final error from
+# the simulator's ground truth). Exits with run_task's code (0: the object reached its goal).
+#   bash scripts/demo.sh [config/scenes/SCENE.yaml]     RTF=2 (simulated s per wall s)
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
-scene="${1:-config/scenes/planar_6arm.yaml}"
 cd "$SSG_TOP"
-mkdir -p out
-echo "[demo] ssg_graph --scene $scene"
-rosrun ssg_planner ssg_graph --scene "$scene"
-echo
-echo "[demo] ssg_plan --scene config/scenes/movo_two_tables.yaml --json out/movo_two_tables_plan.json"
-rosrun ssg_planner ssg_plan --scene config/scenes/movo_two_tables.yaml --json out/movo_two_tables_plan.json
+scene="${1:-config/scenes/movo_two_tables.yaml}"
+name="$(basename "$scene" .yaml)"
+out="${OUT:-out/demo}"
+rtf="${RTF:-2}"
+[ -f "launch/$name.launch" ] || { echo "[demo] no launch/$name.launch for scene $scene" >&2; exit 2; }
+mkdir -p "$out"
+rm -f "$out/run.json" "$out/run.bag" "$out/rviz.png"
+
+# A master and a display of its own, so that it runs beside anything else.
+export ROS_MASTER_URI="http://localhost:$((11400 + RANDOM % 400))"
+disp=99
+while [ -e "/tmp/.X${disp}-lock" ]; do disp=$((disp + 1)); done
+export DISPLAY=":$disp"
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  sleep 2
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null || true; done
+}
+trap cleanup EXIT
+
+echo "[demo] $name: Xvfb $DISPLAY, master $ROS_MASTER_URI, $rtf x real time; log: $out/launch.log"
+Xvfb "$DISPLAY" -screen 0 1280x960x24 -nolisten tcp > /dev/null 2>&1 &
+pids+=($!)
+roslaunch launch/demo.launch scene:="$name" gui:=true real_time_factor:="$rtf" > "$out/launch.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 1 120); do
+  rosnode list 2>/dev/null | grep -q "^/rviz" && rostopic list 2>/dev/null | grep -q "^/execute_transfer/goal" && break
+  sleep 0.5
+done
+rosnode list 2>/dev/null | grep -q "^/rviz" || { echo "[demo] RViz did not start (see $out/launch.log)" >&2; exit 1; }
+
+rosbag record -q -O "$out/run.bag" __name:=demo_bag /clock /tf /joint_states /graph /graph_markers /plan_markers \
+  /obstacles /execute_transfer/goal /execute_transfer/feedback /execute_transfer/result /plan_transfer/result \
+  /ssg_sim/ground_truth /ssg_sim/arm_contacts /ssg_sim/world_markers > /dev/null 2>&1 &
+pids+=($!)
+sleep 1
+
+rc=0
+rosrun ssg_planner run_task --scene "$scene" --json "$out/run.json" || rc=$?
+sleep 2  # RViz draws the end of the run
+python3 - "$DISPLAY" "$out/rviz.png" <<'PY'
+import sys
+from PIL import ImageGrab
+ImageGrab.grab(xdisplay=sys.argv[1]).save(sys.argv[2])
+PY
+rosnode kill /demo_bag > /dev/null 2>&1 || true
+sleep 1
+echo "[demo] wrote $out/run.json, $out/run.bag, $out/rviz.png"
+exit $rc

@@ -16,6 +16,7 @@ APT_PACKAGES=(
   python3-std-msgs python3-geometry-msgs python3-shape-msgs python3-sensor-msgs
   python3-visualization-msgs python3-tf2-msgs python3-tf2-ros python3-actionlib-msgs
   python3-trajectory-msgs python3-rosgraph-msgs python3-matplotlib python3-actionlib
+  python3-rosbag python3-pil python3-catkin-pkg python3-rosnode python3-rostopic
 )
 
 missing=()

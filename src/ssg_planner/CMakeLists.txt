@@ -107,8 +107,8 @@ install(TARGETS arm_planner_node bench_graph bench_plan dssg_node scene_obstacle
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/execution_monitor_node scripts/run_task DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-catkin_install_python(PROGRAMS scripts/execution_monitor_node scripts/run_task DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/execution_monitor_node scripts/run_task scripts/scene_rviz DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/execution_monitor_node scripts/run_task scripts/scene_rviz DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests ------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)

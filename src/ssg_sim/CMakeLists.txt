@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS actionlib geometry_msgs rosgraph_msgs roscpp sensor_msgs ssg_msgs ssg_planner
-  tf2_ros trajectory_msgs)
+  tf2_ros trajectory_msgs visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Bullet in double precision (Debian builds both; the float64 libraries take

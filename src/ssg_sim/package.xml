@@ -17,6 +17,7 @@
   <depend>ssg_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>trajectory_msgs</depend>
+  <depend>visualization_msgs</depend>
   <depend>ssg_planner</depend>
   <depend>eigen</depend>
   <depend>bullet</depend>

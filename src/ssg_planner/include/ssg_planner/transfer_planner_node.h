@@ -15,7 +15,9 @@
 /// arm_planners_ns "/" by default) instead of here.
 /// Actions: plan_transfer (ssg_msgs/PlanTransfer), plan_transfers (ssg_msgs/PlanTransfers).
 /// Subscribes: graph (ssg_msgs/SharedSpaceGraph: the arms' base poses),
-/// obstacles (ssg_msgs/ObstacleArray, in the graph frame).
+/// obstacles (ssg_msgs/ObstacleArray, in the graph frame). Publishes plan_markers
+/// (visualization_msgs/MarkerArray, latched): the latest plan's tool paths by arm, its
+/// meet points, the object's start and goal.
 
 #include <actionlib/server/action_server.h>
 #include <ros/ros.h>
@@ -96,6 +98,7 @@ private:
   bool stopping_ = false;
 
   ros::Subscriber graph_sub_, obstacle_sub_;
+  ros::Publisher plan_markers_pub_;  // the latest plan's markers (planMarkers), latched
   std::unique_ptr<Server> server_;
   std::unique_ptr<TasksServer> tasks_server_;
   std::thread worker_;

@@ -34,6 +34,13 @@ visualization_msgs::Marker base(const std::string& frame, const ros::Time& stamp
 }
 }  // namespace
 
+visualization_msgs::Marker deleteAll(const std::string& frame, const ros::Time& stamp)
+{
+  auto m = base(frame, stamp, "", 0, visualization_msgs::Marker::CUBE);
+  m.action = visualization_msgs::Marker::DELETEALL;
+  return m;
+}
+
 std_msgs::ColorRGBA weightColor(double w, double w_min, double w_max)
 {
   const double t = w_max > w_min ? std::clamp((w - w_min) / (w_max - w_min), 0.0, 1.0) : 0.0;
@@ -48,11 +55,7 @@ visualization_msgs::MarkerArray graphMarkers(const SharedSpaceGraph& g, const st
 {
   using visualization_msgs::Marker;
   visualization_msgs::MarkerArray out;
-  Marker clear;
-  clear.header.frame_id = frame;
-  clear.header.stamp = stamp;
-  clear.action = Marker::DELETEALL;
-  out.markers.push_back(clear);
+  out.markers.push_back(deleteAll(frame, stamp));
 
   const auto& nodes = g.nodes();
   const bool volume = g.options().reach_model == ReachModel::VOLUME;
@@ -132,4 +135,91 @@ visualization_msgs::MarkerArray graphMarkers(const SharedSpaceGraph& g, const st
   }
   return out;
 }
+std_msgs::ColorRGBA armColor(std::size_t arm)
+{
+  static const float palette[6][3] = {{0.0f, 0.9f, 0.9f}, {1.0f, 1.0f, 0.0f}, {0.25f, 0.35f, 1.0f},
+                                      {1.0f, 0.2f, 0.2f}, {0.6f, 1.0f, 0.6f}, {0.75f, 0.45f, 1.0f}};
+  const float* c = palette[arm % 6];
+  return rgba(c[0], c[1], c[2], 1.0f);
+}
+
+visualization_msgs::MarkerArray planMarkers(const ManipulationPlanner& planner, const TaskPlan& plan,
+                                            const std::string& frame, const ros::Time& stamp)
+{
+  visualization_msgs::MarkerArray out;
+  out.markers.push_back(deleteAll(frame, stamp));
+  const CollisionWorld& cw = planner.collisionWorld();
+  int id = 0;
+  for (const auto& leg : plan.legs)
+  {
+    const auto a = static_cast<std::size_t>(leg.arm);
+    // a transfer as one strip; a transit as a list of every other segment (dashed)
+    auto m = base(frame, stamp, "planned_paths", id++,
+                  leg.kind == Leg::TRANSFER ? visualization_msgs::Marker::LINE_STRIP : visualization_msgs::Marker::LINE_LIST);
+    m.scale.x = leg.kind == Leg::TRANSFER ? 0.012 : 0.006;
+    m.color = armColor(a);
+    std::vector<geometry_msgs::Point> pts;
+    for (const auto& q : leg.trajectory.q)
+      pts.push_back(toMsg(Eigen::Vector3d(cw.toolPose(planner.collisionArm(a), q).translation())));
+    if (leg.kind == Leg::TRANSFER)
+      m.points = pts;
+    else
+      for (std::size_t k = 0; k + 1 < pts.size(); k += 2)
+      {
+        m.points.push_back(pts[k]);
+        m.points.push_back(pts[k + 1]);
+      }
+    if (m.points.size() >= 2)
+      out.markers.push_back(m);
+  }
+  for (std::size_t k = 0; k < plan.meet_points.size(); ++k)
+  {
+    auto m = base(frame, stamp, "plan_meet_points", static_cast<int>(k), visualization_msgs::Marker::SPHERE);
+    m.pose.position = toMsg(plan.meet_points[k]);
+    m.scale.x = m.scale.y = m.scale.z = 0.06;
+    m.color = rgba(1.0f, 1.0f, 1.0f, 0.9f);
+    out.markers.push_back(m);
+  }
+  int k = 0;
+  for (const Eigen::Isometry3d* p : {&plan.object_start, &plan.object_end})
+  {
+    auto m = base(frame, stamp, "plan_object", k++, visualization_msgs::Marker::CUBE);
+    m.pose = toMsg(*p);
+    m.scale.x = m.scale.y = m.scale.z = 0.04;
+    m.color = rgba(1.0f, 1.0f, 1.0f, 0.5f);
+    out.markers.push_back(m);
+  }
+  return out;
+}
+visualization_msgs::MarkerArray bodyMarkers(const std::vector<Obstacle>& bodies, const std::string& ns,
+                                            const std_msgs::ColorRGBA& color, const std::string& frame,
+                                            const ros::Time& stamp)
+{
+  visualization_msgs::MarkerArray out;
+  int id = 0;
+  for (const auto& b : bodies)
+  {
+    const auto& d = b.shape.dimensions;
+    auto m = base(frame, stamp, ns, id++, visualization_msgs::Marker::CUBE);
+    switch (b.shape.type)
+    {
+      case Shape::BOX:
+        m.scale.x = d.at(0), m.scale.y = d.at(1), m.scale.z = d.at(2);
+        break;
+      case Shape::CYLINDER:
+        m.type = visualization_msgs::Marker::CYLINDER;
+        m.scale.x = m.scale.y = 2.0 * d.at(0), m.scale.z = d.at(1);
+        break;
+      case Shape::SPHERE:
+        m.type = visualization_msgs::Marker::SPHERE;
+        m.scale.x = m.scale.y = m.scale.z = 2.0 * d.at(0);
+        break;
+    }
+    m.pose = toMsg(b.pose);
+    m.color = color;
+    out.markers.push_back(m);
+  }
+  return out;
+}
+
 }  // namespace ssg

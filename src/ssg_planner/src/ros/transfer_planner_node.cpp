@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "ssg_planner/conversions.h"
+#include "ssg_planner/markers.h"
 #include "ssg_planner/node_util.h"
 
 namespace ssg
@@ -65,6 +66,7 @@ TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh
   if (arm_planners_ns_.empty() || arm_planners_ns_.back() != '/')
     arm_planners_ns_ += "/";
   graph_sub_ = nh_.subscribe("graph", WORLD_QUEUE, &TransferPlannerNode::onGraph, this);
+  plan_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("plan_markers", 1, true);
   obstacle_sub_ = nh_.subscribe("obstacles", WORLD_QUEUE, &TransferPlannerNode::onObstacles, this);
   worker_ = std::thread([this] { work(); });
   server_ = std::make_unique<Server>(
@@ -285,6 +287,7 @@ void TransferPlannerNode::plan(GoalHandle gh)
   if (tp.ok())
   {
     r.plan = toMsg(*world_, tp);
+    plan_markers_pub_.publish(planMarkers(*planner_, tp, frame_, ros::Time::now()));
     gh.setSucceeded(r, r.message);
   }
   else if (tp.code == TaskCode::CANCELED)

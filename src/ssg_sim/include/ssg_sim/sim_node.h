@@ -11,7 +11,8 @@
 /// scenes take 0), ~disturbances (true: the scene's scripted ones), ~base_speed and
 /// ~base_turn_rate (how fast a moved base drives to its new pose; 0.2 m/s, 0.5 rad/s),
 /// ~contact_depth (0.001 m: arm contacts deeper than this go on ~arm_contacts,
-/// ssg_msgs/Contacts, for tests).
+/// ssg_msgs/Contacts, for tests). Also publishes ~world_markers (the bodies and objects
+/// as they are, for RViz, 10 Hz of simulated time).
 
 #include <actionlib/server/simple_action_server.h>
 #include <ros/ros.h>
@@ -76,6 +77,10 @@ private:
   void finishTrajectory(std::size_t arm);
   void gripperStep(std::size_t arm);
   void publish();
+  /// The simulated world for RViz (~world_markers): static bodies grey, objects brown.
+  void publishWorldMarkers(const ros::Time& stamp);
+  /// Carries out a disturbance and keeps bodies_ up to date.
+  void applyDisturbance(const ssg::DisturbanceSpec& d);
 
   ros::NodeHandle nh_, pnh_;
   ssg::World world_;
@@ -86,9 +91,10 @@ private:
   std::vector<std::pair<std::size_t, Event>> events_;
   std::vector<std::size_t> pending_disturbances_;  ///< indices into the scene's, in time order
   double real_time_factor_ = 1.0, publish_period_ = 0.02, last_publish_ = -1.0;
-  double contact_depth_ = 0.001;
+  double contact_depth_ = 0.001, last_markers_ = -1.0;
+  std::map<std::string, ssg::BodySpec> bodies_;  ///< the static bodies as they are now (scene, disturbances)
   std::map<std::pair<std::string, std::string>, double> contacts_;  ///< arm contacts since the last publication
-  ros::Publisher clock_pub_, joint_pub_, truth_pub_, contacts_pub_;
+  ros::Publisher clock_pub_, joint_pub_, truth_pub_, contacts_pub_, world_markers_pub_;
   ros::ServiceServer disturb_srv_;
   tf2_ros::TransformBroadcaster tf_;
 };

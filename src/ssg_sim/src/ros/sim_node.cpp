@@ -6,12 +6,14 @@
 #include <ssg_msgs/BodyStates.h>
 #include <ssg_msgs/Contacts.h>
 #include <ssg_msgs/ObstacleArray.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
 #include <cmath>
 #include <thread>
 
 #include "ssg_planner/conversions.h"
+#include "ssg_planner/markers.h"
 #include "ssg_planner/node_util.h"
 
 namespace ssg_sim
@@ -77,6 +79,9 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
   truth_pub_ = pnh_.advertise<ssg_msgs::BodyStates>("ground_truth", 10);
   contacts_pub_ = pnh_.advertise<ssg_msgs::Contacts>("arm_contacts", 10);
+  world_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("world_markers", 1);
+  for (const auto& b : world_.scene().bodies)
+    bodies_[b.name] = b;
   pnh_.param("contact_depth", contact_depth_, contact_depth_);
   if (!(contact_depth_ >= 0.0 && std::isfinite(contact_depth_)))
     throw std::runtime_error("parameter ~contact_depth must be finite and >= 0");
@@ -186,7 +191,7 @@ void SimNode::afterStep()
     pending_disturbances_.erase(pending_disturbances_.begin());
     try
     {
-      sim_->apply(d);
+      applyDisturbance(d);
       ROS_INFO("ssg_sim: t = %.3f s: %s %s", sim_->time(), ssg::DisturbanceSpec::actionName(d.action),
                d.body ? d.body->name.c_str() : d.target.c_str());
     }
@@ -195,6 +200,33 @@ void SimNode::afterStep()
       ROS_ERROR("ssg_sim: scripted disturbance at t = %.3f s: %s", d.t, e.what());
     }
   }
+}
+
+void SimNode::applyDisturbance(const ssg::DisturbanceSpec& d)
+{
+  sim_->apply(d);
+  if (d.action == ssg::DisturbanceSpec::ADD_OBSTACLE)
+    bodies_[d.body->name] = *d.body;
+  else if (d.action == ssg::DisturbanceSpec::REMOVE_OBSTACLE)
+    bodies_.erase(d.target);
+}
+
+void SimNode::publishWorldMarkers(const ros::Time& stamp)
+{
+  std::vector<ssg::Obstacle> statics, objects;
+  for (const auto& [name, b] : bodies_)
+    statics.push_back(ssg::Obstacle{name, b.shape, b.pose});
+  for (const auto& [name, pose] : sim_->objectPoses())
+    objects.push_back(ssg::Obstacle{name, world_.scene().object(name)->shape, pose});
+  std_msgs::ColorRGBA grey, brown;
+  grey.r = grey.g = grey.b = 0.55f, grey.a = 0.7f;
+  brown.r = 0.65f, brown.g = 0.4f, brown.b = 0.2f, brown.a = 1.0f;
+  visualization_msgs::MarkerArray m;
+  m.markers.push_back(ssg::deleteAll(world_.scene().frame, stamp));  // the bodies removed go
+  for (const auto& part : {ssg::bodyMarkers(statics, "bodies", grey, world_.scene().frame, stamp),
+                           ssg::bodyMarkers(objects, "objects", brown, world_.scene().frame, stamp)})
+    m.markers.insert(m.markers.end(), part.markers.begin(), part.markers.end());
+  world_markers_pub_.publish(m);
 }
 
 void SimNode::publish()
@@ -249,6 +281,11 @@ void SimNode::publish()
     }
     contacts_pub_.publish(cm);
     contacts_.clear();
+  }
+  if (sim_->time() - last_markers_ >= 0.1 - 1e-9)  // 10 Hz of simulated time
+  {
+    publishWorldMarkers(stamp);
+    last_markers_ = sim_->time();
   }
   last_publish_ = sim_->time();
 }
@@ -445,7 +482,7 @@ bool SimNode::onDisturb(ssg_msgs::Disturb::Request& req, ssg_msgs::Disturb::Resp
   std::lock_guard<std::mutex> lock(mutex_);
   try
   {
-    sim_->apply(d);
+    applyDisturbance(d);
     res.ok = true;
     res.message = std::string(ssg::DisturbanceSpec::actionName(d.action)) + " " +
                   (d.body ? d.body->name : d.target) + " at t = " + std::to_string(sim_->time()) + " s";
