@@ -35,11 +35,14 @@ Xvfb "$DISPLAY" -screen 0 1280x960x24 -nolisten tcp > /dev/null 2>&1 &
 pids+=($!)
 roslaunch launch/demo.launch scene:="$name" gui:=true real_time_factor:="$rtf" > "$out/launch.log" 2>&1 &
 pids+=($!)
+# (grep reads all it is given: with grep -q and pipefail, the lister's broken pipe would fail the test)
+has_node() { rosnode list 2>/dev/null | grep -x "$1" > /dev/null; }
+has_topic() { rostopic list 2>/dev/null | grep -x "$1" > /dev/null; }
 for _ in $(seq 1 120); do
-  rosnode list 2>/dev/null | grep -q "^/rviz" && rostopic list 2>/dev/null | grep -q "^/execute_transfer/goal" && break
+  has_node /rviz && has_topic /execute_transfer/goal && break
   sleep 0.5
 done
-rosnode list 2>/dev/null | grep -q "^/rviz" || { echo "[demo] RViz did not start (see $out/launch.log)" >&2; exit 1; }
+has_node /rviz || { echo "[demo] RViz did not start (see $out/launch.log)" >&2; exit 1; }
 
 rosbag record -q -O "$out/run.bag" __name:=demo_bag /clock /tf /joint_states /graph /graph_markers /plan_markers \
   /obstacles /execute_transfer/goal /execute_transfer/feedback /execute_transfer/result /plan_transfer/result \
