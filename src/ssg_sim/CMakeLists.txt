@@ -26,7 +26,7 @@ catkin_package(
 # ---- ssg_sim_core: the simulated world on Bullet, with no ROS include ---------------
 include_directories(include src/core)
 include_directories(SYSTEM ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${BULLET_INCLUDE_DIRS})
-add_library(ssg_sim_core src/core/sim_world.cpp src/core/trajectory.cpp)
+add_library(ssg_sim_core src/core/camera.cpp src/core/sim_world.cpp src/core/trajectory.cpp)
 target_compile_definitions(ssg_sim_core PUBLIC BT_USE_DOUBLE_PRECISION)
 # ssg_core (from ssg_planner) and Bullet; no ROS library
 target_link_libraries(ssg_sim_core ssg_core ${BULLET_LIBRARIES})
@@ -54,6 +54,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_sim_world test/test_sim_world.cpp)
   target_link_libraries(test_sim_world ssg_sim_core gtest_main)
   target_compile_definitions(test_sim_world PRIVATE SSG_TOP="${SSG_TOP}")
+  catkin_add_gtest(test_camera test/test_camera.cpp)
+  target_link_libraries(test_camera ssg_sim_core gtest_main)
+  target_compile_definitions(test_camera PRIVATE SSG_TOP="${SSG_TOP}")
   find_package(rostest REQUIRED)
   add_rostest(test/sim_node.test)
   add_rostest(test/e2e_movo_two_tables.test)

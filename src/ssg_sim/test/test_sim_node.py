@@ -12,7 +12,8 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Pose
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState
+from sensor_msgs import point_cloud2
+from sensor_msgs.msg import JointState, PointCloud2
 from ssg_msgs.msg import (BodyStates, FollowJointTrajectoryAction, FollowJointTrajectoryGoal,
                           FollowJointTrajectoryResult, GripperAction, GripperGoal, GripperResult)
 from ssg_msgs.srv import Disturb, DisturbRequest
@@ -74,6 +75,24 @@ class TestSimNode(unittest.TestCase):
         self.assertAlmostEqual(t.transform.translation.y, 0.40, places=6)
         buf.lookup_transform("world", "movo/kinect_optical_frame", rospy.Time(0), rospy.Duration(10.0))
         buf.lookup_transform("world", "movo/left_gripper_finger2_finger_tip_link", rospy.Time(0), rospy.Duration(10.0))
+
+    def test_the_head_camera_gives_an_organised_cloud_in_its_optical_frame(self):
+        cloud = wait_message("/head_kinect/depth/points", PointCloud2)
+        self.assertEqual((cloud.width, cloud.height), (640, 480))
+        self.assertEqual(cloud.header.frame_id, "head_kinect_optical")
+        self.assertFalse(cloud.is_dense)
+        self.assertEqual([f.name for f in cloud.fields], ["x", "y", "z"])
+        self.assertEqual(cloud.row_step, 12 * 640)
+        pts = [p for p in point_cloud2.read_points(cloud, field_names=("x", "y", "z"), skip_nans=True)]
+        self.assertGreater(len(pts), 1000)
+        # the far half of table2 (its top at 0.74 m), 1 to 1.6 m ahead in the optical frame
+        # (z forward, y down): below the camera (y > 0), within the range
+        self.assertTrue(all(0.4 <= z <= 4.0 + 0.01 for _, _, z in pts))
+        self.assertGreater(sum(1 for _, y, _ in pts if y > 0) / len(pts), 0.95)
+        buf = tf2_ros.Buffer()
+        tf2_ros.TransformListener(buf)
+        t = buf.lookup_transform("world", "head_kinect_optical", rospy.Time(0), rospy.Duration(10.0))
+        self.assertAlmostEqual(t.transform.translation.z, 1.26, delta=0.05)
 
     def test_ground_truth_has_the_object_on_its_table(self):
         gt = wait_message("/ssg_sim/ground_truth", BodyStates)

@@ -12,10 +12,14 @@
 /// ~base_turn_rate (how fast a moved base drives to its new pose; 0.2 m/s, 0.5 rad/s),
 /// ~contact_depth (0.001 m: arm contacts deeper than this go on ~arm_contacts,
 /// ssg_msgs/Contacts, for tests). Also publishes ~world_markers (the bodies and objects
-/// as they are, for RViz, 10 Hz of simulated time).
+/// as they are, for RViz, 10 Hz of simulated time), and each scene camera's organised
+/// cloud on <camera>/depth/points (sensor_msgs/PointCloud2 in "<camera>_optical", whose
+/// tf it publishes; at the camera's rate of simulated time, when someone listens;
+/// ~cameras false: none).
 
 #include <actionlib/server/simple_action_server.h>
 #include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
 #include <ssg_msgs/Disturb.h>
 #include <ssg_msgs/FollowJointTrajectoryAction.h>
 #include <ssg_msgs/GripperAction.h>
@@ -28,6 +32,7 @@
 #include <vector>
 
 #include "ssg_core/world.h"
+#include "ssg_sim/camera.h"
 #include "ssg_sim/sim_world.h"
 #include "ssg_sim/trajectory.h"
 
@@ -77,6 +82,8 @@ private:
   void finishTrajectory(std::size_t arm);
   void gripperStep(std::size_t arm);
   void publish();
+  /// A frame as an organised sensor_msgs/PointCloud2 (x, y, z float32; NaN where nothing is in range).
+  static sensor_msgs::PointCloud2 cloudMsg(const DepthCloud& cloud, const std::string& frame, const ros::Time& stamp);
   /// The simulated world for RViz (~world_markers): static bodies grey, objects brown.
   void publishWorldMarkers(const ros::Time& stamp);
   /// Carries out a disturbance and keeps bodies_ up to date.
@@ -92,7 +99,14 @@ private:
   std::vector<std::size_t> pending_disturbances_;  ///< indices into the scene's, in time order
   double real_time_factor_ = 1.0, publish_period_ = 0.02, last_publish_ = -1.0;
   double contact_depth_ = 0.001, last_markers_ = -1.0;
-  std::map<std::string, ssg::BodySpec> bodies_;  ///< the static bodies as they are now (scene, disturbances)
+  std::map<std::string, ssg::BodySpec> bodies_;
+  struct Camera
+  {
+    std::unique_ptr<DepthCamera> camera;
+    ros::Publisher pub;
+    double next = 0.0;  ///< when it takes its next frame [s]
+  };
+  std::vector<Camera> cameras_;  ///< the static bodies as they are now (scene, disturbances)
   std::map<std::pair<std::string, std::string>, double> contacts_;  ///< arm contacts since the last publication
   ros::Publisher clock_pub_, joint_pub_, truth_pub_, contacts_pub_, world_markers_pub_;
   ros::ServiceServer disturb_srv_;

@@ -111,6 +111,17 @@ public:
   /// Base pose of robot @p robot (index into the scene's robots).
   Eigen::Isometry3d basePose(std::size_t robot) const;
 
+  // ---- rays -----------------------------------------------------------------------
+  /// Casts rays from @p origin (world) along the unit directions @p dirs (world) into the
+  /// world as it is now (robots, static bodies, objects): @p hit [i] is the distance to
+  /// the first surface along ray i within [@p range_min, @p range_max], or NaN. One call
+  /// casts them all (the depth cameras' batch).
+  void castRays(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3f>& dirs, double range_min,
+                double range_max, std::vector<float>& hit) const;
+  /// One ray by Bullet's own btCollisionWorld::rayTest: the distance to the first
+  /// surface within @p range along @p dir, or NaN (the reference castRays is checked against).
+  double firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double range) const;
+
   // ---- grippers -------------------------------------------------------------------
   /// World arm @p arm's gripper.
   const GripperState& gripper(std::size_t arm) const;

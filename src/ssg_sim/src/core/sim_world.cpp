@@ -894,3 +894,167 @@ int SimWorld::armIndex(const std::string& id) const
   return -1;
 }
 }  // namespace ssg_sim
+
+namespace ssg_sim
+{
+namespace
+{
+// A primitive of the world's collision shapes, posed in the world.
+struct Prim
+{
+  enum Type { BOX, CYLINDER_Z, SPHERE } type = BOX;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // shape frame in the world
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();   // box: half extents; cylinder: r, r, half length; sphere: r
+  double bound = 0.0;                               // bounding sphere radius
+};
+
+void collectPrims(const btCollisionShape* s, const btTransform& T, std::vector<Prim>& out)
+{
+  if (const auto* c = dynamic_cast<const btCompoundShape*>(s))
+  {
+    for (int k = 0; k < c->getNumChildShapes(); ++k)
+      collectPrims(c->getChildShape(k), T * c->getChildTransform(k), out);
+    return;
+  }
+  Prim pr;
+  const Eigen::Isometry3d X = toEigen(T);
+  pr.R = X.linear();
+  pr.p = X.translation();
+  if (const auto* b = dynamic_cast<const btBoxShape*>(s))
+  {
+    pr.type = Prim::BOX;
+    pr.half = toEigen(b->getHalfExtentsWithMargin());
+  }
+  else if (const auto* c = dynamic_cast<const btCylinderShapeZ*>(s))
+  {
+    pr.type = Prim::CYLINDER_Z;
+    pr.half = toEigen(c->getHalfExtentsWithMargin());
+  }
+  else if (const auto* sp = dynamic_cast<const btSphereShape*>(s))
+  {
+    pr.type = Prim::SPHERE;
+    pr.half = Eigen::Vector3d::Constant(sp->getRadius());
+  }
+  else
+    return;  // (the simulator makes no other shapes)
+  pr.bound = pr.type == Prim::SPHERE ? pr.half.x()
+             : pr.type == Prim::BOX  ? pr.half.norm()
+                                     : std::hypot(pr.half.x(), pr.half.z());
+  out.push_back(pr);
+}
+
+// Where a ray (in the primitive's frame, from o along unit d) enters it, or +inf (also
+// when it starts inside: a camera sees out of the body it sits in).
+double entry(const Prim& pr, const Eigen::Vector3d& o, const Eigen::Vector3d& d)
+{
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const auto slab = [&](int k, double lo, double hi, double& t0, double& t1) {
+    if (std::abs(d[k]) < 1e-12)
+      return o[k] >= lo && o[k] <= hi;
+    double a = (lo - o[k]) / d[k], b = (hi - o[k]) / d[k];
+    if (a > b)
+      std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    return t0 <= t1;
+  };
+  double t0 = -inf, t1 = inf;
+  switch (pr.type)
+  {
+    case Prim::BOX:
+      for (int k = 0; k < 3; ++k)
+        if (!slab(k, -pr.half[k], pr.half[k], t0, t1))
+          return inf;
+      break;
+    case Prim::CYLINDER_Z:
+    {
+      if (!slab(2, -pr.half.z(), pr.half.z(), t0, t1))
+        return inf;
+      const double a = d.x() * d.x() + d.y() * d.y(), b = o.x() * d.x() + o.y() * d.y(),
+                   c = o.x() * o.x() + o.y() * o.y() - pr.half.x() * pr.half.x();
+      if (a < 1e-12)
+      {
+        if (c > 0.0)
+          return inf;
+      }
+      else
+      {
+        const double disc = b * b - a * c;
+        if (disc < 0.0)
+          return inf;
+        const double sq = std::sqrt(disc);
+        t0 = std::max(t0, (-b - sq) / a);
+        t1 = std::min(t1, (-b + sq) / a);
+        if (t0 > t1)
+          return inf;
+      }
+      break;
+    }
+    case Prim::SPHERE:
+    {
+      const double b = o.dot(d), c = o.squaredNorm() - pr.half.x() * pr.half.x();
+      const double disc = b * b - c;
+      if (disc < 0.0)
+        return inf;
+      t0 = -b - std::sqrt(disc);
+      t1 = -b + std::sqrt(disc);
+      break;
+    }
+  }
+  return t0 > 0.0 ? t0 : inf;
+}
+}  // namespace
+
+void SimWorld::castRays(const Eigen::Vector3d& origin, const std::vector<Eigen::Vector3f>& dirs, double range_min,
+                        double range_max, std::vector<float>& hit) const
+{
+  // Every ray against every primitive of the world's collision shapes (boxes, Z
+  // cylinders, spheres, the compounds' children) at their poses now, each primitive
+  // culled by the angle its bounding sphere spans from the origin: the rays within it
+  // are found in a cone test on their directions, without a per-ray traversal of
+  // Bullet's tree. Agrees with btCollisionWorld::rayTest (firstHit) within 1.5 mm (a
+  // test; Bullet's GJK ray cast is itself approximate to about 1 mm; these are exact).
+  const Impl& im = *impl_;
+  std::vector<Prim> prims;
+  const auto& objects = im.dynamics->getCollisionObjectArray();
+  for (int k = 0; k < objects.size(); ++k)
+    collectPrims(objects[k]->getCollisionShape(), objects[k]->getWorldTransform(), prims);
+  std::vector<double> best(dirs.size(), std::numeric_limits<double>::infinity());
+  for (const Prim& pr : prims)
+  {
+    const Eigen::Vector3d to = pr.p - origin;
+    const double dist = to.norm();
+    if (dist - pr.bound > range_max)
+      continue;
+    const Eigen::Vector3d o = pr.R.transpose() * (origin - pr.p);
+    // rays whose direction is within the cone round the bounding sphere (all of them
+    // when the origin is inside it)
+    const bool inside = dist <= pr.bound;
+    const Eigen::Vector3f axis = inside ? Eigen::Vector3f::UnitZ() : Eigen::Vector3f((to / dist).cast<float>());
+    const float cos_half = inside ? -2.0f : static_cast<float>(std::sqrt(std::max(0.0, 1.0 - (pr.bound / dist) * (pr.bound / dist))));
+    const Eigen::Matrix3d Rt = pr.R.transpose();
+    for (std::size_t i = 0; i < dirs.size(); ++i)
+    {
+      if (dirs[i].dot(axis) < cos_half - 1e-6f)
+        continue;
+      const double t = entry(pr, o, Rt * dirs[i].cast<double>());
+      if (t < best[i])
+        best[i] = t;
+    }
+  }
+  hit.assign(dirs.size(), std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < dirs.size(); ++i)
+    if (best[i] >= range_min && best[i] <= range_max)
+      hit[i] = static_cast<float>(best[i]);
+}
+
+double SimWorld::firstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double range) const
+{
+  const btVector3 from = toBt(origin), to = toBt(origin + range * dir.normalized());
+  btCollisionWorld::ClosestRayResultCallback cb(from, to);
+  impl_->dynamics->updateAabbs();  // (the links' move with their joints between steps)
+  impl_->dynamics->rayTest(from, to, cb);
+  return cb.hasHit() ? cb.m_closestHitFraction * range : std::numeric_limits<double>::quiet_NaN();
+}
+}  // namespace ssg_sim

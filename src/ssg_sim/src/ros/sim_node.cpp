@@ -3,6 +3,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
+#include <sensor_msgs/PointCloud2.h>
 #include <ssg_msgs/BodyStates.h>
 #include <ssg_msgs/Contacts.h>
 #include <ssg_msgs/ObstacleArray.h>
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <thread>
 
 #include "ssg_planner/conversions.h"
@@ -80,6 +82,19 @@ SimNode::SimNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   truth_pub_ = pnh_.advertise<ssg_msgs::BodyStates>("ground_truth", 10);
   contacts_pub_ = pnh_.advertise<ssg_msgs::Contacts>("arm_contacts", 10);
   world_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("world_markers", 1);
+  bool cameras = true;
+  pnh_.param("cameras", cameras, true);
+  if (cameras)
+    for (std::size_t k = 0; k < world_.scene().cameras.size(); ++k)
+    {
+      const ssg::CameraSpec& spec = world_.scene().cameras[k];
+      Camera cam;
+      cam.camera = std::make_unique<DepthCamera>(*sim_, spec, 1 + k);  // (a bad spec fails here, naming it)
+      if (!(spec.rate > 0.0))
+        throw std::runtime_error("camera '" + spec.name + "': rate must be > 0");
+      cam.pub = nh_.advertise<sensor_msgs::PointCloud2>(spec.name + "/depth/points", 2);
+      cameras_.push_back(std::move(cam));
+    }
   for (const auto& b : world_.scene().bodies)
     bodies_[b.name] = b;
   pnh_.param("contact_depth", contact_depth_, contact_depth_);
@@ -202,6 +217,31 @@ void SimNode::afterStep()
   }
 }
 
+sensor_msgs::PointCloud2 SimNode::cloudMsg(const DepthCloud& c, const std::string& frame, const ros::Time& stamp)
+{
+  sensor_msgs::PointCloud2 m;
+  m.header.stamp = stamp;
+  m.header.frame_id = frame;
+  m.height = static_cast<std::uint32_t>(c.height);
+  m.width = static_cast<std::uint32_t>(c.width);
+  for (const char* name : {"x", "y", "z"})
+  {
+    sensor_msgs::PointField f;
+    f.name = name;
+    f.offset = static_cast<std::uint32_t>(4 * m.fields.size());
+    f.datatype = sensor_msgs::PointField::FLOAT32;
+    f.count = 1;
+    m.fields.push_back(f);
+  }
+  m.is_bigendian = false;
+  m.point_step = 12;
+  m.row_step = m.point_step * m.width;
+  m.is_dense = false;  // NaN where nothing is in range
+  m.data.resize(c.xyz.size() * sizeof(float));
+  std::memcpy(m.data.data(), c.xyz.data(), m.data.size());
+  return m;
+}
+
 void SimNode::applyDisturbance(const ssg::DisturbanceSpec& d)
 {
   sim_->apply(d);
@@ -253,6 +293,15 @@ void SimNode::publish()
     t.transform = ssg::toTransform(pose);
     tfs.push_back(t);
   }
+  for (const auto& cam : cameras_)
+  {
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = stamp;
+    t.header.frame_id = world_.scene().frame;
+    t.child_frame_id = cam.camera->frame();
+    t.transform = ssg::toTransform(cam.camera->pose());
+    tfs.push_back(t);
+  }
   tf_.sendTransform(tfs);
 
   ssg_msgs::BodyStates truth;
@@ -282,6 +331,13 @@ void SimNode::publish()
     contacts_pub_.publish(cm);
     contacts_.clear();
   }
+  for (auto& cam : cameras_)
+    if (sim_->time() >= cam.next - 1e-9)
+    {
+      cam.next += 1.0 / cam.camera->spec().rate;
+      if (cam.pub.getNumSubscribers() > 0)
+        cam.pub.publish(cloudMsg(cam.camera->capture(), cam.camera->frame(), stamp));
+    }
   if (sim_->time() - last_markers_ >= 0.1 - 1e-9)  // 10 Hz of simulated time
   {
     publishWorldMarkers(stamp);
