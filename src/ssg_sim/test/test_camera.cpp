@@ -4,26 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 #include <random>
 
 #include "ssg_sim/camera.h"
 #include "ssg_sim/sim_world.h"
+#include "sim_test_helpers.h"
 
 namespace
 {
-const ssg::World& world(const std::string& name)
-{
-  static std::map<std::string, ssg::World> worlds;
-  auto it = worlds.find(name);
-  if (it == worlds.end())
-  {
-    ssg::WorldOptions o;
-    o.robots_dir = std::string(SSG_TOP) + "/config/robots";
-    it = worlds.emplace(name, ssg::World::load(std::string(SSG_TOP) + "/config/scenes/" + name + ".yaml", o)).first;
-  }
-  return it->second;
-}
+using ssg_sim_test::world;
 
 ssg::BodySpec box(const std::string& name, const Eigen::Vector3d& at, double size)
 {

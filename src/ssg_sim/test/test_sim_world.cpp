@@ -10,26 +10,11 @@
 
 #include "ssg_sim/sim_world.h"
 #include "ssg_sim/trajectory.h"
+#include "sim_test_helpers.h"
 
 namespace
 {
-std::string scene(const std::string& name)
-{
-  return std::string(SSG_TOP) + "/config/scenes/" + name + ".yaml";
-}
-
-const ssg::World& world(const std::string& name)
-{
-  static std::map<std::string, ssg::World> worlds;
-  auto it = worlds.find(name);
-  if (it == worlds.end())
-  {
-    ssg::WorldOptions o;
-    o.robots_dir = std::string(SSG_TOP) + "/config/robots";
-    it = worlds.emplace(name, ssg::World::load(scene(name), o)).first;
-  }
-  return it->second;
-}
+using ssg_sim_test::world;
 
 double angle(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b)
 {
