@@ -6,6 +6,7 @@
   <arg name="real_time_factor" default="1.0"/>
   <arg name="disturbances" default="true"/>
   <arg name="remote_arm_planners" default="false"/>
+  <arg name="contact_depth" default="0.001"/>
   <arg name="scene" default="$(dirname)/../config/scenes/planar3dof_1arm.yaml"/>
   <include file="$(dirname)/scene.launch">
     <arg name="scene" value="$(arg scene)"/>
@@ -13,6 +14,7 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="disturbances" value="$(arg disturbances)"/>
     <arg name="remote_arm_planners" value="$(arg remote_arm_planners)"/>
+    <arg name="contact_depth" value="$(arg contact_depth)"/>
     <arg name="gravity" value="0.0"/>  <!-- its objects rest on nothing -->
   </include>
   <include if="$(arg remote_arm_planners)" file="$(dirname)/arm_planner.launch">

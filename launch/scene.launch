@@ -12,6 +12,7 @@
   <arg name="disturbances" default="true" doc="the scene's scripted disturbances, at their times"/>
   <arg name="remote_arm_planners" default="false" doc="legs planned by the arms' planner nodes"/>
   <arg name="max_replans" default="3"/>
+  <arg name="contact_depth" default="0.001" doc="arm contacts deeper than this go on /ssg_sim/arm_contacts [m]"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -21,6 +22,7 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="gravity" value="$(arg gravity)"/>
     <param name="disturbances" value="$(arg disturbances)"/>
+    <param name="contact_depth" value="$(arg contact_depth)"/>
   </node>
 
   <include file="$(dirname)/dssg.launch">
