@@ -134,7 +134,8 @@ struct ManipulationOptions
   };
   Start start;
   /// When set, called as the plan enters each stage, with its name: "arm sequence",
-  /// "pick by <arm>", "handoff <giver> -> <receiver>", "place by <arm>" (and planTasks
+  /// "pick by <arm>" (or "carry by <arm>" from a Start with a holder), "handoff <giver> ->
+  /// <receiver>", "place by <arm>" (and planTasks
   /// "task <name>" before each task's).
   std::function<void(const std::string& stage)> progress;
 };

@@ -222,12 +222,12 @@ Eigen::Vector3d ManipulationPlanner::Task::lateralOf(std::size_t a) const
 // Grasps are side grasps: the approach axis across the object's axis (its z), the
 // tool's lateral axis along it, the tool point a quarter of the object's length from
 // its centre, so that two grippers can hold the two ends at a handoff; on the axis, or
-// as near it as the palm lets (a deep object stays in front of the palm). A planar arm
-// holds the object at its tool point.
+// as near it as the palm and the open fingers let (a deep object stays in front of
+// them). A planar arm holds the object at its tool point.
 //
 // The tool of arm a in the object frame: at height s, approaching along `dir` (object
 // frame, across the axis), its lateral axis along sigma * z; on the axis, or as far
-// back from it along `dir` as keeps the object's near side in front of the palm.
+// back from it along `dir` as keeps the object clear of the palm and the open fingers.
 Eigen::Isometry3d ManipulationPlanner::Task::toolInObject(std::size_t a, double s, double sigma,
                                                           const Eigen::Vector3d& dir) const
 {
