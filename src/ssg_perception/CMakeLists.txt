@@ -1,5 +1,46 @@
 cmake_minimum_required(VERSION 3.10)
 project(ssg_perception)
-# No content yet: the package builds and says in package.xml what it is for.
-find_package(catkin REQUIRED COMPONENTS ssg_msgs)
-catkin_package(CATKIN_DEPENDS ssg_msgs)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS ssg_msgs ssg_planner ssg_sim)
+find_package(PCL REQUIRED COMPONENTS common filters search kdtree sample_consensus segmentation)
+find_package(Eigen3 REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ssg_perception_core
+  CATKIN_DEPENDS ssg_msgs ssg_planner
+)
+
+include_directories(include ${catkin_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+
+# The segmentation, with PCL and no ROS include.
+add_library(ssg_perception_core src/core/segmentation.cpp)
+target_link_libraries(ssg_perception_core ${catkin_LIBRARIES} ${PCL_LIBRARIES})
+# (PCL's headers warn under -Wextra; ours do not)
+target_compile_options(ssg_perception_core PRIVATE -Wno-unused-parameter)
+
+# The benchmark, on the simulator's clouds.
+add_executable(bench_perception bench/bench_perception.cpp)
+target_link_libraries(bench_perception ssg_perception_core ${catkin_LIBRARIES})
+
+install(TARGETS ssg_perception_core bench_perception
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # Against the simulator's clouds and ground truth.
+  get_filename_component(SSG_PKG_DIR ${CMAKE_CURRENT_SOURCE_DIR} REALPATH)
+  get_filename_component(SSG_TOP ${SSG_PKG_DIR}/../.. ABSOLUTE)
+  catkin_add_gtest(test_segmentation test/test_segmentation.cpp)
+  target_link_libraries(test_segmentation ssg_perception_core ${catkin_LIBRARIES} gtest_main)
+  target_compile_definitions(test_segmentation PRIVATE SSG_TOP="${SSG_TOP}")
+endif()

@@ -1,0 +1,96 @@
+// Benchmark of the segmentation (no octree yet): the MOVO head Kinect's 640x480 cloud of
+// a scene (from the simulator, the head turned to the tables) to supports and objects,
+// with the time of each stage: self filter and crop, voxel grid, RANSAC planes, Euclidean
+// clusters (and merges), outline fits. Medians of --runs runs, one thread.
+// Usage: bench_perception [--runs N] SCENE.yaml:PAN:TILT...
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ssg_perception/segmentation.h"
+#include "ssg_sim/camera.h"
+#include "ssg_sim/sim_world.h"
+
+namespace
+{
+double median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  try
+  {
+    int runs = 21;
+    std::vector<std::string> views;
+    for (int i = 1; i < argc; ++i)
+    {
+      const std::string a = argv[i];
+      if (a == "--runs" && i + 1 < argc)
+        runs = std::stoi(argv[++i]);
+      else if (a.rfind("--", 0) == 0)
+        throw std::invalid_argument("unknown option or missing value: " + a);
+      else
+        views.push_back(a);
+    }
+    std::printf("Segmentation of a depth camera's cloud (medians of %d runs, one thread) [ms].\n\n", runs);
+    std::printf("| scene | pan, tilt [rad] | points | after self filter and crop | after voxel grid | supports | objects | "
+                "filter and crop | voxel grid | planes | clusters | fits | total |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (const auto& v : views)
+    {
+      const auto c1 = v.find(':'), c2 = v.find(':', c1 + 1);
+      if (c1 == std::string::npos || c2 == std::string::npos)
+        throw std::invalid_argument("a view is SCENE.yaml:PAN:TILT, not " + v);
+      const ssg::World world = ssg::World::load(v.substr(0, c1));
+      const double pan = std::stod(v.substr(c1 + 1, c2 - c1 - 1)), tilt = std::stod(v.substr(c2 + 1));
+      ssg_sim::SimWorld sim(world);
+      sim.resetJoint(sim.jointIndex("movo/pan_joint"), pan);
+      sim.resetJoint(sim.jointIndex("movo/tilt_joint"), tilt);
+      sim.step(1);
+      ssg_sim::DepthCamera cam(sim, world.scene().cameras.at(0), 1);
+      const auto& c = cam.capture();
+      std::vector<Eigen::Vector3f> pts;
+      for (std::size_t i = 0; i < c.xyz.size() / 3; ++i)
+        pts.push_back(c.optical_in_world.cast<float>() * Eigen::Vector3f(c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2]));
+      std::vector<ssg::Obstacle> self;
+      std::set<std::size_t> done;
+      for (const auto& arm : world.arms())
+        if (done.insert(arm.robot).second)
+        {
+          const std::string robot = world.scene().robots[arm.robot].name;
+          const auto s = ssg_perception::linkShapes(arm.model->urdfModel(), robot, [&](const std::string& link) {
+            return std::optional<Eigen::Isometry3d>(sim.linkPose(robot + "/" + link));
+          });
+          self.insert(self.end(), s.begin(), s.end());
+        }
+      std::vector<double> f, vx, pl, cl, fi, tot;
+      ssg_perception::Segmentation seg;
+      for (int r = 0; r < runs; ++r)
+      {
+        const auto t0 = std::chrono::steady_clock::now();
+        seg = ssg_perception::segment(pts, self);
+        tot.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        f.push_back(seg.t_filter), vx.push_back(seg.t_voxel), pl.push_back(seg.t_planes), cl.push_back(seg.t_clusters),
+            fi.push_back(seg.t_fit);
+      }
+      std::printf("| %s | %.1f, %.1f | %d | %d | %d | %zu | %zu | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
+                  world.scene().name.c_str(), pan, tilt, seg.points_in, seg.after_crop, seg.after_voxel,
+                  seg.supports.size(), seg.objects.size(), median(f), median(vx), median(pl), median(cl), median(fi),
+                  median(tot));
+    }
+    return 0;
+  }
+  catch (const std::exception& e)
+  {
+    std::fprintf(stderr, "bench_perception: %s\n", e.what());
+    return 1;
+  }
+}

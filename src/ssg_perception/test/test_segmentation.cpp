@@ -1,0 +1,175 @@
+// Segmentation against the simulator's ground truth: the MOVO head Kinect's cloud (the
+// head turned to the tables), the robot's own points removed by its links' shapes; each
+// thesis object found with its shape class, its position within 1.5 cm and its
+// dimensions within 1 cm, and nothing invented from the robot's arms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "ssg_perception/segmentation.h"
+#include "ssg_sim/camera.h"
+#include "ssg_sim/sim_world.h"
+
+namespace
+{
+const ssg::World& world(const std::string& name)
+{
+  static std::map<std::string, ssg::World> worlds;
+  auto it = worlds.find(name);
+  if (it == worlds.end())
+  {
+    ssg::WorldOptions o;
+    o.robots_dir = std::string(SSG_TOP) + "/config/robots";
+    it = worlds.emplace(name, ssg::World::load(std::string(SSG_TOP) + "/config/scenes/" + name + ".yaml", o)).first;
+  }
+  return it->second;
+}
+
+/// The head's camera cloud in the world frame, its head at @p pan and @p tilt.
+std::vector<Eigen::Vector3f> headCloud(ssg_sim::SimWorld& sim, double pan, double tilt)
+{
+  sim.resetJoint(sim.jointIndex("movo/pan_joint"), pan);
+  sim.resetJoint(sim.jointIndex("movo/tilt_joint"), tilt);
+  sim.step(1);
+  ssg_sim::DepthCamera cam(sim, sim.world().scene().cameras.at(0), 3);
+  const ssg_sim::DepthCloud& c = cam.capture();
+  std::vector<Eigen::Vector3f> out;
+  for (std::size_t i = 0; i < c.xyz.size() / 3; ++i)
+    out.push_back((c.optical_in_world.cast<float>() * Eigen::Vector3f(c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2])));
+  return out;
+}
+
+/// Every robot's links at the simulator's poses.
+std::vector<ssg::Obstacle> selfShapes(const ssg_sim::SimWorld& sim)
+{
+  std::vector<ssg::Obstacle> out;
+  const ssg::World& w = sim.world();
+  std::set<std::size_t> done;
+  for (const auto& arm : w.arms())
+  {
+    if (!done.insert(arm.robot).second)
+      continue;
+    const std::string robot = w.scene().robots[arm.robot].name;
+    const auto shapes = ssg_perception::linkShapes(arm.model->urdfModel(), robot, [&](const std::string& link) {
+      return std::optional<Eigen::Isometry3d>(sim.linkPose(robot + "/" + link));
+    });
+    out.insert(out.end(), shapes.begin(), shapes.end());
+  }
+  return out;
+}
+
+/// Each thing of @p names (objects or static bodies of the scene) found as what it is,
+/// where it is, as large as it is; and every detection is one of the scene's things on a
+/// table (its objects and small bodies): nothing invented.
+void expectFound(const ssg::World& w, const ssg_sim::SimWorld& sim, const ssg_perception::Segmentation& seg,
+                 const std::vector<std::string>& names)
+{
+  std::vector<const ssg::BodySpec*> things;
+  for (const auto& o : w.scene().objects)
+    things.push_back(&o);
+  for (const auto& b : w.scene().bodies)
+    if (b.shape.volume() < 0.01)
+      things.push_back(&b);
+  for (const auto& d : seg.objects)
+  {
+    double nearest = 1e9;
+    for (const auto* t : things)
+      nearest = std::min(nearest, (d.pose.translation() - sim.bodyPose(t->name).translation()).norm());
+    EXPECT_LT(nearest, 0.03) << "a detection at " << d.pose.translation().transpose() << " is none of the scene's";
+  }
+  for (const auto& name : names)
+  {
+    SCOPED_TRACE(name);
+    const ssg::BodySpec* spec = nullptr;
+    for (const auto* t : things)
+      if (t->name == name)
+        spec = t;
+    ASSERT_NE(spec, nullptr);
+    const Eigen::Vector3d truth = sim.bodyPose(name).translation();
+    const ssg_perception::DetectedObject* best = nullptr;
+    for (const auto& d : seg.objects)
+      if (!best || (d.pose.translation() - truth).norm() < (best->pose.translation() - truth).norm())
+        best = &d;
+    ASSERT_NE(best, nullptr);
+    EXPECT_EQ(best->shape.type, spec->shape.type) << "cylinder rms " << best->cylinder_rms << ", box rms "
+                                                  << best->box_rms;
+    EXPECT_LT((best->pose.translation() - truth).norm(), 0.015)
+        << best->pose.translation().transpose() << " against " << truth.transpose();
+    ASSERT_EQ(best->shape.dimensions.size(), spec->shape.dimensions.size());
+    std::vector<double> want = spec->shape.dimensions, got = best->shape.dimensions;
+    if (spec->shape.type == ssg::Shape::BOX)  // x along the longer side, as the detections have it
+    {
+      if (want[1] > want[0])
+        std::swap(want[0], want[1]);
+    }
+    for (std::size_t k = 0; k < want.size(); ++k)
+      EXPECT_NEAR(got[k], want[k], 0.01) << "dimension " << k;
+  }
+}
+}  // namespace
+
+TEST(Segmentation, ThePringlesOnTheTwoTables)
+{
+  const ssg::World& w = world("movo_two_tables");
+  ssg_sim::SimWorld sim(w);
+  const auto cloud = headCloud(sim, 0.3, 0.5);
+  const auto seg = ssg_perception::segment(cloud, selfShapes(sim));
+  EXPECT_GT(seg.points_in, 50000);
+  EXPECT_LT(seg.after_self, seg.points_in);
+  ASSERT_GE(seg.supports.size(), 1u);
+  expectFound(w, sim, seg, {"pringles"});
+}
+
+TEST(Segmentation, ThePringlesTheCerealAndTheClutterOnTheThreeTables)
+{
+  const ssg::World& w = world("movo_three_tables");
+  ssg_sim::SimWorld sim(w);
+  // The cereal stands on the table to the left, in its clutter: the head turned there,
+  // it and the two things beside it. (In views that cut a thing at the image's edge, or
+  // hide most of it behind another, its fit is wrong: see the note of the issue.)
+  const auto b = ssg_perception::segment(headCloud(sim, 1.2, 0.5), selfShapes(sim));
+  expectFound(w, sim, b, {"cereal", "box3", "can3"});
+}
+
+TEST(Segmentation, TheOwnArmIsNotAnObject)
+{
+  // The left arm raised over table2, in the camera's view: with the self filter it is
+  // not seen; without it, its points are something.
+  const ssg::World& w = world("movo_two_tables");
+  ssg_sim::SimWorld sim(w);
+  const auto& joints = sim.armJoints(1);
+  const std::vector<double> q{1.0, 0.8, 0.0, 1.2, 0.0, 0.5, 0.0};
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    sim.resetJoint(joints[j], q[j]);
+  const auto cloud = headCloud(sim, 0.3, 0.5);
+  const auto with = ssg_perception::segment(cloud, selfShapes(sim));
+  expectFound(w, sim, with, {"pringles"});
+  const auto without = ssg_perception::segment(cloud, {});
+  EXPECT_GT(without.after_self, with.after_self);
+}
+
+TEST(Segmentation, OutlinesOfACircleAndARectangle)
+{
+  std::vector<Eigen::Vector2d> circle, rect;
+  for (int k = 0; k < 200; ++k)
+  {
+    const double a = 2 * M_PI * k / 200;
+    circle.emplace_back(1.0 + 0.05 * std::cos(a), 2.0 + 0.05 * std::sin(a));
+  }
+  for (int i = -14; i <= 14; ++i)
+    for (int j = -6; j <= 6; ++j)
+    {
+      const double x = 0.005 * i, y = 0.005 * j;
+      rect.emplace_back(0.5 + x * std::cos(0.3) - y * std::sin(0.3), x * std::sin(0.3) + y * std::cos(0.3));
+    }
+  const auto c = ssg_perception::fitOutline(circle);
+  EXPECT_NEAR(c.radius, 0.05, 1e-3);
+  EXPECT_NEAR((c.circle_centre - Eigen::Vector2d(1.0, 2.0)).norm(), 0.0, 1e-3);
+  EXPECT_LT(c.circle_rms, c.rect_rms);
+  const auto r = ssg_perception::fitOutline(rect);
+  EXPECT_LT(r.rect_rms, r.circle_rms);
+  EXPECT_NEAR(std::max(r.rect_half.x(), r.rect_half.y()), 0.07, 2e-3);
+  EXPECT_NEAR(std::min(r.rect_half.x(), r.rect_half.y()), 0.03, 2e-3);
+}
