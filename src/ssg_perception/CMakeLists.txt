@@ -11,6 +11,7 @@ endif()
 find_package(catkin REQUIRED COMPONENTS ssg_msgs ssg_planner ssg_sim)
 find_package(PCL REQUIRED COMPONENTS common filters search kdtree sample_consensus segmentation)
 find_package(Eigen3 REQUIRED)
+find_package(octomap REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -18,11 +19,11 @@ catkin_package(
   CATKIN_DEPENDS ssg_msgs ssg_planner
 )
 
-include_directories(include ${catkin_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+include_directories(include ${catkin_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${OCTOMAP_INCLUDE_DIRS})
 
-# The segmentation, with PCL and no ROS include.
-add_library(ssg_perception_core src/core/segmentation.cpp)
-target_link_libraries(ssg_perception_core ${catkin_LIBRARIES} ${PCL_LIBRARIES})
+# The segmentation (PCL) and the obstacle map (OctoMap), no ROS include.
+add_library(ssg_perception_core src/core/obstacle_map.cpp src/core/segmentation.cpp)
+target_link_libraries(ssg_perception_core ${catkin_LIBRARIES} ${PCL_LIBRARIES} ${OCTOMAP_LIBRARIES})
 # (PCL's headers warn under -Wextra; ours do not)
 target_compile_options(ssg_perception_core PRIVATE -Wno-unused-parameter)
 
@@ -43,4 +44,6 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_segmentation test/test_segmentation.cpp)
   target_link_libraries(test_segmentation ssg_perception_core ${catkin_LIBRARIES} gtest_main)
   target_compile_definitions(test_segmentation PRIVATE SSG_TOP="${SSG_TOP}")
+  catkin_add_gtest(test_obstacle_map test/test_obstacle_map.cpp)
+  target_link_libraries(test_obstacle_map ssg_perception_core gtest_main)
 endif()

@@ -13,6 +13,7 @@
   <depend>ssg_planner</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
+  <depend>octomap</depend>
   <build_depend>ssg_sim</build_depend>  <!-- the benchmark and the tests take the simulator's clouds -->
   <test_depend>gtest</test_depend>
 </package>

@@ -1,7 +1,9 @@
-// Benchmark of the segmentation (no octree yet): the MOVO head Kinect's 640x480 cloud of
-// a scene (from the simulator, the head turned to the tables) to supports and objects,
-// with the time of each stage: self filter and crop, voxel grid, RANSAC planes, Euclidean
-// clusters (and merges), outline fits. Medians of --runs runs, one thread.
+// Benchmark of perception: the MOVO head Kinect's 640x480 cloud of a scene (from the
+// simulator, the head turned to the tables) to supports and objects, with the time of
+// each stage (self filter and crop, voxel grid, RANSAC planes, Euclidean clusters and
+// merges, outline fits), then the obstacle map's update with what is not an object (2 cm
+// OctoMap, ray casting from the camera, each point discretised to its voxel first) and
+// its insertion throughput. Medians of --runs runs, one thread.
 // Usage: bench_perception [--runs N] SCENE.yaml:PAN:TILT...
 #include <algorithm>
 #include <chrono>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "ssg_perception/obstacle_map.h"
 #include "ssg_perception/segmentation.h"
 #include "ssg_sim/camera.h"
 #include "ssg_sim/sim_world.h"
@@ -40,10 +43,12 @@ int main(int argc, char** argv)
       else
         views.push_back(a);
     }
-    std::printf("Segmentation of a depth camera's cloud (medians of %d runs, one thread) [ms].\n\n", runs);
+    std::printf("A depth camera's cloud to objects and an obstacle map update (medians of %d runs, one thread) [ms].\n\n",
+                runs);
     std::printf("| scene | pan, tilt [rad] | points | after self filter and crop | after voxel grid | supports | objects | "
-                "filter and crop | voxel grid | planes | clusters | fits | total |\n");
-    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+                "filter and crop | voxel grid | planes | clusters | fits | segmentation | octree points | octree update | "
+                "cloud to objects and octree | octree insertion [points/s] |\n");
+    std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& v : views)
     {
       const auto c1 = v.find(':'), c2 = v.find(':', c1 + 1);
@@ -71,20 +76,29 @@ int main(int argc, char** argv)
           });
           self.insert(self.end(), s.begin(), s.end());
         }
-      std::vector<double> f, vx, pl, cl, fi, tot;
+      std::vector<double> f, vx, pl, cl, fi, tot, oct, all;
       ssg_perception::Segmentation seg;
+      ssg_perception::ObstacleMap map;
+      std::size_t inserted = 0;
+      map.insert(ssg_perception::segment(pts, self).rest, c.optical_in_world.translation());  // (the map as it runs)
       for (int r = 0; r < runs; ++r)
       {
         const auto t0 = std::chrono::steady_clock::now();
         seg = ssg_perception::segment(pts, self);
-        tot.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        const auto t1 = std::chrono::steady_clock::now();
+        inserted = map.insert(seg.rest, c.optical_in_world.translation());
+        const auto t2 = std::chrono::steady_clock::now();
+        tot.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+        oct.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+        all.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
         f.push_back(seg.t_filter), vx.push_back(seg.t_voxel), pl.push_back(seg.t_planes), cl.push_back(seg.t_clusters),
             fi.push_back(seg.t_fit);
       }
-      std::printf("| %s | %.1f, %.1f | %d | %d | %d | %zu | %zu | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
+      std::printf("| %s | %.1f, %.1f | %d | %d | %d | %zu | %zu | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %zu | %.1f | "
+                  "%.1f | %.0f |\n",
                   world.scene().name.c_str(), pan, tilt, seg.points_in, seg.after_crop, seg.after_voxel,
                   seg.supports.size(), seg.objects.size(), median(f), median(vx), median(pl), median(cl), median(fi),
-                  median(tot));
+                  median(tot), inserted, median(oct), median(all), inserted / (1e-3 * median(oct)));
     }
     return 0;
   }

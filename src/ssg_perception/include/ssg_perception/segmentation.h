@@ -52,7 +52,8 @@ struct Segmentation
 {
   std::vector<Support> supports;
   std::vector<DetectedObject> objects;
-  /// What stood above no support, or was too small to be an object: obstacles.
+  /// Every point (after the voxel grid) that is not an object's: the supports', what
+  /// stands above none, the clusters too small to be objects. The obstacles.
   std::vector<Eigen::Vector3f> rest;
   int points_in = 0, after_self = 0, after_crop = 0, after_voxel = 0;
   /// Per stage [ms]: self filter and crop, voxel grid, planes, clusters, fits.

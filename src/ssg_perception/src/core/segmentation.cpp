@@ -213,10 +213,13 @@ Segmentation segment(const std::vector<Eigen::Vector3f>& points, const std::vect
     s.height = z / s.points;
     // a table top fills its extent; a slice through the sides of things standing apart
     // (as many points at one height) does not
+    // (the largest plane left comes first: after a sparse one, no table is left)
     const Eigen::Vector2d size = s.extent.sizes();
-    const bool dense = s.points * o.voxel * o.voxel >= o.min_plane_fill * size.x() * size.y();
-    if (dense)
-      out.supports.push_back(s);
+    if (s.points * o.voxel * o.voxel < o.min_plane_fill * size.x() * size.y())
+      break;
+    out.supports.push_back(s);
+    for (int i : inliers->indices)  // (a table is an obstacle too)
+      out.rest.emplace_back((*left)[i].x, (*left)[i].y, (*left)[i].z);
     Cloud::Ptr rest(new Cloud);
     pcl::ExtractIndices<pcl::PointXYZ> ex;
     ex.setInputCloud(left);

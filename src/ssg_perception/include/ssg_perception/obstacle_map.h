@@ -1,0 +1,49 @@
+#pragma once
+/// @file obstacle_map.h
+/// The obstacles as an OctoMap: what a camera sees (less the objects to be manipulated)
+/// inserted with ray casting from the camera, so that space a ray passes through clears
+/// and what was taken away goes. Within a box (the arms' workspace), no ROS.
+
+#include <octomap/OcTree.h>
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace ssg_perception
+{
+struct ObstacleMapOptions
+{
+  double resolution = 0.02;  ///< voxel size [m]
+  double max_range = 3.0;    ///< rays are inserted to this far from the camera [m] (-1: all)
+  Eigen::AlignedBox3d bounds{Eigen::Vector3d(-5, -5, 0.0), Eigen::Vector3d(5, 5, 2.5)};  ///< points kept [m]
+  /// A hit's and a miss's probability, and the most a voxel may hold: an obstacle seen
+  /// many times clears after 5 views through where it stood (OctoMap's own 0.4 miss
+  /// takes 9: about 2 s at 5 Hz).
+  double prob_hit = 0.7, prob_miss = 0.3, clamp_max = 0.97;
+};
+
+class ObstacleMap
+{
+public:
+  explicit ObstacleMap(const ObstacleMapOptions& options = ObstacleMapOptions());
+
+  /// Inserts @p points (world frame; those outside the bounds and NaN skipped) seen from
+  /// @p origin, each discretised to its voxel first. @return the points inserted.
+  std::size_t insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin);
+
+  const octomap::OcTree& tree() const { return *tree_; }
+  /// The centres of the occupied leaves at the finest depth.
+  std::vector<Eigen::Vector3d> occupied() const;
+  /// Whether the voxel at @p p is occupied (false when unknown or free).
+  bool occupiedAt(const Eigen::Vector3d& p) const;
+  /// The tree in OctoMap's binary format (octomap::OcTree::writeBinaryData).
+  std::string binary() const;
+  const ObstacleMapOptions& options() const { return options_; }
+
+private:
+  ObstacleMapOptions options_;
+  std::unique_ptr<octomap::OcTree> tree_;
+};
+}  // namespace ssg_perception
