@@ -9,6 +9,7 @@ add_message_files(FILES
   ArmSequence.msg
   BodyStates.msg
   Contacts.msg
+  DetectedObjects.msg
   GraspEvent.msg
   HeldObject.msg
   ManipulationLeg.msg
@@ -16,6 +17,7 @@ add_message_files(FILES
   MeetPoint.msg
   Obstacle.msg
   ObstacleArray.msg
+  OctomapBinary.msg
   ResultCode.msg
   SharedSpaceEdge.msg
   SharedSpaceGraph.msg

@@ -8,7 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS ssg_msgs ssg_planner ssg_sim)
+find_package(catkin REQUIRED COMPONENTS geometry_msgs roscpp sensor_msgs ssg_msgs ssg_planner ssg_sim tf2_ros
+  visualization_msgs)
 find_package(PCL REQUIRED COMPONENTS common filters search kdtree sample_consensus segmentation)
 find_package(Eigen3 REQUIRED)
 find_package(octomap REQUIRED)
@@ -16,7 +17,7 @@ find_package(octomap REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ssg_perception_core
-  CATKIN_DEPENDS ssg_msgs ssg_planner
+  CATKIN_DEPENDS roscpp sensor_msgs ssg_msgs ssg_planner tf2_ros visualization_msgs
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${OCTOMAP_INCLUDE_DIRS})
@@ -27,11 +28,18 @@ target_link_libraries(ssg_perception_core ${catkin_LIBRARIES} ${PCL_LIBRARIES} $
 # (PCL's headers warn under -Wextra; ours do not)
 target_compile_options(ssg_perception_core PRIVATE -Wno-unused-parameter)
 
+# The node (thin: src/ros), and its main.
+add_library(ssg_perception_ros src/ros/perception_node.cpp)
+target_link_libraries(ssg_perception_ros ssg_perception_core ${catkin_LIBRARIES})
+target_compile_options(ssg_perception_ros PRIVATE -Wno-unused-parameter)
+add_executable(perception_node src/nodes/perception_main.cpp)
+target_link_libraries(perception_node ssg_perception_ros)
+
 # The benchmark, on the simulator's clouds.
 add_executable(bench_perception bench/bench_perception.cpp)
 target_link_libraries(bench_perception ssg_perception_core ${catkin_LIBRARIES})
 
-install(TARGETS ssg_perception_core bench_perception
+install(TARGETS ssg_perception_core ssg_perception_ros perception_node bench_perception
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -46,4 +54,6 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_segmentation PRIVATE SSG_TOP="${SSG_TOP}")
   catkin_add_gtest(test_obstacle_map test/test_obstacle_map.cpp)
   target_link_libraries(test_obstacle_map ssg_perception_core gtest_main)
+  find_package(rostest REQUIRED)
+  add_rostest(test/perception.test)
 endif()

@@ -11,9 +11,15 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>ssg_msgs</depend>
   <depend>ssg_planner</depend>
+  <depend>roscpp</depend>
+  <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>tf2_ros</depend>
+  <depend>visualization_msgs</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <depend>octomap</depend>
   <build_depend>ssg_sim</build_depend>  <!-- the benchmark and the tests take the simulator's clouds -->
   <test_depend>gtest</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

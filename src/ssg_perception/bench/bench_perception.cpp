@@ -1,9 +1,11 @@
 // Benchmark of perception: the MOVO head Kinect's 640x480 cloud of a scene (from the
 // simulator, the head turned to the tables) to supports and objects, with the time of
 // each stage (self filter and crop, voxel grid, RANSAC planes, Euclidean clusters and
-// merges, outline fits), then the obstacle map's update with what is not an object (2 cm
-// OctoMap, ray casting from the camera, each point discretised to its voxel first) and
-// its insertion throughput. Medians of --runs runs, one thread.
+// merges, outline fits), then the obstacle map's update with every point not the
+// robot's (2 cm OctoMap, ray casting from the camera within the arms' workspace, each
+// point discretised to its voxel first; the node also leaves out the objects to be
+// manipulated) and its insertion throughput in the cloud's points per second. Medians
+// of --runs runs, one thread.
 // Usage: bench_perception [--runs N] SCENE.yaml:PAN:TILT...
 #include <algorithm>
 #include <chrono>
@@ -46,7 +48,7 @@ int main(int argc, char** argv)
     std::printf("A depth camera's cloud to objects and an obstacle map update (medians of %d runs, one thread) [ms].\n\n",
                 runs);
     std::printf("| scene | pan, tilt [rad] | points | after self filter and crop | after voxel grid | supports | objects | "
-                "filter and crop | voxel grid | planes | clusters | fits | segmentation | octree points | octree update | "
+                "filter and crop | voxel grid | planes | clusters | fits | segmentation | octree voxels hit | octree update | "
                 "cloud to objects and octree | octree insertion [points/s] |\n");
     std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& v : views)
@@ -78,15 +80,24 @@ int main(int argc, char** argv)
         }
       std::vector<double> f, vx, pl, cl, fi, tot, oct, all;
       ssg_perception::Segmentation seg;
-      ssg_perception::ObstacleMap map;
+      ssg_perception::ObstacleMapOptions mo;  // the workspace the node uses: the arms' reach spheres' box
+      Eigen::AlignedBox3d box;
+      for (const auto& n : world.graph().nodes())
+      {
+        box.extend(n.center - Eigen::Vector3d::Constant(n.arm.sphere.radius));
+        box.extend(n.center + Eigen::Vector3d::Constant(n.arm.sphere.radius));
+      }
+      box.min().z() = std::max(box.min().z(), 0.02);
+      mo.bounds = box;
+      ssg_perception::ObstacleMap map(mo);
       std::size_t inserted = 0;
-      map.insert(ssg_perception::segment(pts, self).rest, c.optical_in_world.translation());  // (the map as it runs)
+      map.insert(ssg_perception::segment(pts, self).seen, c.optical_in_world.translation());  // (the map as it runs)
       for (int r = 0; r < runs; ++r)
       {
         const auto t0 = std::chrono::steady_clock::now();
         seg = ssg_perception::segment(pts, self);
         const auto t1 = std::chrono::steady_clock::now();
-        inserted = map.insert(seg.rest, c.optical_in_world.translation());
+        inserted = map.insert(seg.seen, c.optical_in_world.translation());
         const auto t2 = std::chrono::steady_clock::now();
         tot.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         oct.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
@@ -98,7 +109,7 @@ int main(int argc, char** argv)
                   "%.1f | %.0f |\n",
                   world.scene().name.c_str(), pan, tilt, seg.points_in, seg.after_crop, seg.after_voxel,
                   seg.supports.size(), seg.objects.size(), median(f), median(vx), median(pl), median(cl), median(fi),
-                  median(tot), inserted, median(oct), median(all), inserted / (1e-3 * median(oct)));
+                  median(tot), inserted, median(oct), median(all), seg.seen.size() / (1e-3 * median(oct)));
     }
     return 0;
   }

@@ -21,7 +21,7 @@ TEST(ObstacleMap, WhatIsSeenIsOccupiedAndWhatRaysCrossIsFree)
 {
   ssg_perception::ObstacleMap map;  // 2 cm
   const Eigen::Vector3d eye(0.0, 0.0, 1.0);
-  EXPECT_EQ(map.insert(wall(1.0f), eye), wall(1.0f).size());
+  EXPECT_GT(map.insert(wall(1.0f), eye), 800u);  // the voxels the wall's points fall in
   EXPECT_TRUE(map.occupiedAt({1.0, 0.0, 1.0}));
   EXPECT_TRUE(map.occupiedAt({1.0, 0.25, 1.25}));
   EXPECT_FALSE(map.occupiedAt({0.5, 0.0, 1.0}));  // free: the rays crossed it
@@ -38,7 +38,10 @@ TEST(ObstacleMap, WhatIsSeenIsOccupiedAndWhatRaysCrossIsFree)
   ssg_perception::ObstacleMap cropped(o);
   auto pts = wall(1.0f);
   pts.push_back(Eigen::Vector3f(0.5f, 0.0f, std::nanf("")));
-  EXPECT_EQ(cropped.insert(pts, eye), 0u);
+  EXPECT_GT(cropped.insert(pts, eye), 800u);  // (the NaN left out)
+  EXPECT_FALSE(cropped.occupiedAt({1.0, 0.0, 1.0}));  // beyond the bounds: not marked
+  EXPECT_FALSE(cropped.occupiedAt({0.5, 0.0, 1.0}));
+  ASSERT_NE(cropped.tree().search(0.5, 0.0, 1.0), nullptr);  // but the rays cleared within them
   EXPECT_FALSE(map.binary().empty());
 }
 

@@ -29,8 +29,10 @@ class ObstacleMap
 public:
   explicit ObstacleMap(const ObstacleMapOptions& options = ObstacleMapOptions());
 
-  /// Inserts @p points (world frame; those outside the bounds and NaN skipped) seen from
-  /// @p origin, each discretised to its voxel first. @return the points inserted.
+  /// Inserts @p points (world frame; NaN skipped) seen from @p origin, each discretised
+  /// to its voxel first: the rays clear and the points mark only within the bounds (a ray
+  /// to a point beyond them still clears its part inside), to max_range. @return the
+  /// voxels the points fell in.
   std::size_t insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin);
 
   const octomap::OcTree& tree() const { return *tree_; }

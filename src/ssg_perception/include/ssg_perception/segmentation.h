@@ -46,7 +46,13 @@ struct DetectedObject
   int support = -1;                      ///< index into Segmentation::supports
   int points = 0;                        ///< in the cluster (after the voxel grid)
   double cylinder_rms = 0.0, box_rms = 0.0;  ///< how well each outline fits its top [m]
+  std::vector<Eigen::Vector3f> cloud;        ///< its points (after the voxel grid)
 };
+
+/// Whether @p d is one of @p models (the objects to be manipulated, known by their
+/// shapes): the same class, every dimension within @p tolerance (a box's sides in either
+/// order).
+bool matchesModel(const DetectedObject& d, const std::vector<ssg::Shape>& models, double tolerance = 0.015);
 
 struct Segmentation
 {
@@ -55,6 +61,10 @@ struct Segmentation
   /// Every point (after the voxel grid) that is not an object's: the supports', what
   /// stands above none, the clusters too small to be objects. The obstacles.
   std::vector<Eigen::Vector3f> rest;
+  /// Every point that is not the robots' own, before the crop and the voxel grid: what
+  /// the obstacle map's rays go to (they clear the workspace on their way to what lies
+  /// beyond it).
+  std::vector<Eigen::Vector3f> seen;
   int points_in = 0, after_self = 0, after_crop = 0, after_voxel = 0;
   /// Per stage [ms]: self filter and crop, voxel grid, planes, clusters, fits.
   double t_filter = 0, t_voxel = 0, t_planes = 0, t_clusters = 0, t_fit = 0;
@@ -89,4 +99,29 @@ namespace ssg_perception
 /// for are left out).
 std::vector<ssg::Obstacle> linkShapes(const urdf::ModelInterface& model, const std::string& robot,
                                       const std::function<std::optional<Eigen::Isometry3d>(const std::string&)>& link_pose);
+}  // namespace ssg_perception
+
+namespace ssg_perception
+{
+/// Keeps each object's id from frame to frame: a detection takes the id of the nearest
+/// object of the frame before of the same class within @p reach, else a new one
+/// ("object_<n>", n counting up).
+class ObjectTracker
+{
+public:
+  explicit ObjectTracker(double reach = 0.05) : reach_(reach) {}
+  /// The ids of @p objects, in their order.
+  std::vector<std::string> update(const std::vector<DetectedObject>& objects);
+
+private:
+  struct Known
+  {
+    std::string id;
+    ssg::Shape::Type type;
+    Eigen::Vector3d position;
+  };
+  double reach_;
+  std::vector<Known> known_;
+  int next_ = 0;
+};
 }  // namespace ssg_perception

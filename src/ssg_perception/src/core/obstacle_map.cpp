@@ -13,19 +13,69 @@ ObstacleMap::ObstacleMap(const ObstacleMapOptions& options) : options_(options)
   tree_->setProbHit(options.prob_hit);
   tree_->setProbMiss(options.prob_miss);
   tree_->setClampingThresMax(options.clamp_max);
+
 }
 
 std::size_t ObstacleMap::insert(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3d& origin)
 {
-  octomap::Pointcloud scan;
-  scan.reserve(points.size());
+  // OctoMap's own bounding box drops every ray whose end lies outside it; here a ray to a
+  // point beyond the bounds still clears its part within them (the table behind a box
+  // taken away is often outside the arms' workspace). Each point is discretised to its
+  // voxel first; occupied voxels win over free ones, as in insertPointCloud.
+  octomap::OcTree& t = *tree_;
+  const Eigen::AlignedBox3d& box = options_.bounds;
+  const auto pt = [](const Eigen::Vector3d& v) {
+    return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+  };
+  octomap::KeySet ends, occupied, free;
+  std::size_t n = 0;
   for (const auto& p : points)
-    if (p.allFinite() && options_.bounds.contains(p.cast<double>()))
-      scan.push_back(p.x(), p.y(), p.z());
-  tree_->insertPointCloud(scan, octomap::point3d(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
-                                                 static_cast<float>(origin.z())),
-                          options_.max_range, false, true);
-  return scan.size();
+  {
+    octomap::OcTreeKey k;
+    if (p.allFinite() && t.coordToKeyChecked(p.x(), p.y(), p.z(), k) && ends.insert(k).second)
+      ++n;
+  }
+  octomap::KeyRay ray;
+  for (const auto& k : ends)
+  {
+    const octomap::point3d c = t.keyToCoord(k);
+    Eigen::Vector3d end(c.x(), c.y(), c.z());
+    Eigen::Vector3d d = end - origin;
+    double len = d.norm();
+    if (len < 1e-9)
+      continue;
+    d /= len;
+    const bool hit = box.contains(end) && (options_.max_range < 0 || len <= options_.max_range);
+    if (options_.max_range >= 0)
+      len = std::min(len, options_.max_range);
+    // the part of the ray within the box (slabs)
+    double t0 = 0.0, t1 = len;
+    for (int a = 0; a < 3 && t0 <= t1; ++a)
+    {
+      if (std::abs(d[a]) < 1e-12)
+      {
+        if (origin[a] < box.min()[a] || origin[a] > box.max()[a])
+          t1 = -1.0;
+        continue;
+      }
+      double u = (box.min()[a] - origin[a]) / d[a], v = (box.max()[a] - origin[a]) / d[a];
+      if (u > v)
+        std::swap(u, v);
+      t0 = std::max(t0, u);
+      t1 = std::min(t1, v);
+    }
+    if (t0 < t1 && t.computeRayKeys(pt(origin + t0 * d), pt(origin + t1 * d), ray))
+      free.insert(ray.begin(), ray.end());
+    if (hit)
+      occupied.insert(k);
+  }
+  for (const auto& k : free)
+    if (!occupied.count(k))
+      t.updateNode(k, false, true);
+  for (const auto& k : occupied)
+    t.updateNode(k, true, true);
+  t.updateInnerOccupancy();
+  return n;
 }
 
 std::vector<Eigen::Vector3d> ObstacleMap::occupied() const

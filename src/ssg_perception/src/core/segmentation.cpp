@@ -165,6 +165,7 @@ Segmentation segment(const std::vector<Eigen::Vector3f>& points, const std::vect
     if (mine)
       continue;
     ++out.after_self;
+    out.seen.push_back(p);
     if (o.workspace.contains(q))
       cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   }
@@ -326,6 +327,8 @@ Segmentation segment(const std::vector<Eigen::Vector3f>& points, const std::vect
     DetectedObject d;
     d.support = support;
     d.points = static_cast<int>(c.indices.size());
+    for (int i : c.indices)
+      d.cloud.emplace_back((*above)[i].x, (*above)[i].y, (*above)[i].z);
     d.cylinder_rms = f.circle_rms;
     d.box_rms = f.rect_rms;
     const double height = top - out.supports[support].height;
@@ -369,5 +372,47 @@ std::vector<ssg::Obstacle> linkShapes(const urdf::ModelInterface& model, const s
       out.push_back(ssg::Obstacle{robot + "/" + name, shape, *pose * origin});
   }
   return out;
+}
+std::vector<std::string> ObjectTracker::update(const std::vector<DetectedObject>& objects)
+{
+  std::vector<std::string> ids(objects.size());
+  std::vector<bool> taken(known_.size(), false);
+  std::vector<Known> now;
+  for (std::size_t k = 0; k < objects.size(); ++k)
+  {
+    const Eigen::Vector3d p = objects[k].pose.translation();
+    int best = -1;
+    for (std::size_t j = 0; j < known_.size(); ++j)
+      if (!taken[j] && known_[j].type == objects[k].shape.type && (known_[j].position - p).norm() < reach_ &&
+          (best < 0 || (known_[j].position - p).norm() < (known_[best].position - p).norm()))
+        best = static_cast<int>(j);
+    if (best >= 0)
+    {
+      taken[best] = true;
+      ids[k] = known_[best].id;
+    }
+    else
+      ids[k] = "object_" + std::to_string(next_++);
+    now.push_back(Known{ids[k], objects[k].shape.type, p});
+  }
+  known_ = std::move(now);
+  return ids;
+}
+bool matchesModel(const DetectedObject& d, const std::vector<ssg::Shape>& models, double tolerance)
+{
+  for (const auto& m : models)
+  {
+    if (m.type != d.shape.type || m.dimensions.size() != d.shape.dimensions.size())
+      continue;
+    std::vector<double> a = m.dimensions, b = d.shape.dimensions;
+    if (m.type == ssg::Shape::BOX && a.size() == 3 && a[1] > a[0])
+      std::swap(a[0], a[1]);  // (detections have x along the longer side)
+    bool ok = true;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      ok = ok && std::abs(a[k] - b[k]) <= tolerance;
+    if (ok)
+      return true;
+  }
+  return false;
 }
 }  // namespace ssg_perception
