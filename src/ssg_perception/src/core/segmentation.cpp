@@ -149,6 +149,14 @@ Segmentation segment(const std::vector<Eigen::Vector3f>& points, const std::vect
   // ---- the robots' own points, and the workspace -------------------------------------
   Cloud::Ptr cloud(new Cloud);
   cloud->reserve(points.size());
+  // the box round every link (padded): a point outside it is no link's
+  Eigen::AlignedBox3d near_self;
+  for (const auto& s : self)
+  {
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(s.shape.boundingRadius() + o.self_padding);
+    near_self.extend(s.center() - r);
+    near_self.extend(s.center() + r);
+  }
   for (const auto& p : points)
   {
     if (!p.allFinite())
@@ -156,12 +164,15 @@ Segmentation segment(const std::vector<Eigen::Vector3f>& points, const std::vect
     ++out.points_in;
     const Eigen::Vector3d q = p.cast<double>();
     bool mine = false;
-    for (const auto& s : self)
+    for (std::size_t k = 0; k < self.size() && near_self.contains(q); ++k)
+    {
+      const auto& s = self[k];
       if ((q - s.center()).norm() <= s.shape.boundingRadius() + o.self_padding && s.distance(q) <= o.self_padding)
       {
         mine = true;
         break;
       }
+    }
     if (mine)
       continue;
     ++out.after_self;
