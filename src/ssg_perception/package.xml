@@ -3,7 +3,7 @@
   <name>ssg_perception</name>
   <version>0.1.0</version>
   <description>
-    Perception for SSG (the perception issue; so far the segmentation library): PCL segmentation of the simulated depth clouds into object poses (support planes, Euclidean clusters, box and cylinder fits), an OctoMap of the obstacles with the robots' own points filtered out, and their publication for the D-SSG node and the planners.
+    Perception for SSG: PCL segmentation of the simulated depth clouds into object poses (support planes, Euclidean clusters, box and cylinder fits), an OctoMap of the obstacles with the robots' own points filtered out, and their publication for the D-SSG node and the planners.
   </description>
   <maintainer email="dev@ssg.invalid">SSG developers</maintainer>
   <license>BSD-3-Clause</license>
