@@ -8,7 +8,10 @@
 ///
 /// Parameters (private): ~scene (required: the robots, the world frame, and the arms'
 /// reach spheres, whose box the cloud is cropped to), ~robots_dir, ~voxel (0.01),
-/// ~resolution (0.02), ~max_range (3.0), ~self_padding (0.03).
+/// ~resolution (0.02), ~max_range (3.0), ~self_padding (0.03), ~supports_in_octree
+/// (false: the supports' tops, within a voxel of their height, are left out of the
+/// octree: an object resting there would be inside their voxels; the tables are the
+/// scene's bodies).
 /// Subscribes: cloud. Publishes: detected_objects (ssg_msgs/DetectedObjects), octomap
 /// (ssg_msgs/OctomapBinary), perception_markers (visualization_msgs/MarkerArray: the
 /// objects, the occupied voxels). A cloud that is empty, all NaN, unorganised, without x
@@ -50,6 +53,7 @@ private:
   std::unique_ptr<ObstacleMap> map_;
   ObjectTracker tracker_;
   std::vector<ssg::Shape> models_;  // the scene's objects' shapes: the objects to be manipulated
+  bool supports_in_octree_ = false;
   ssg_msgs::DetectedObjects last_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_{tf_};

@@ -52,6 +52,7 @@ PerceptionNode::PerceptionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   map_ = std::make_unique<ObstacleMap>(mo);
   for (const auto& o : world_.scene().objects)
     models_.push_back(o.shape);
+  pnh_.param("supports_in_octree", supports_in_octree_, false);
   last_.stale = true;
   last_.message = "no cloud yet";
   objects_pub_ = nh_.advertise<ssg_msgs::DetectedObjects>("detected_objects", 1, true);
@@ -179,6 +180,12 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
       bool object = false;
       for (const auto& h : held_out)
         object = object || h.distance(p.cast<double>()) <= 0.015;
+      // a support's top is left out (without ~supports_in_octree): its voxels stand up to
+      // a voxel above it, and an object resting there would be inside them; the tables
+      // are the scene's bodies
+      for (const auto& sup : seg.supports)
+        object = object || (!supports_in_octree_ && std::abs(p.z() - sup.height) <= map_->tree().getResolution() &&
+                            sup.extent.exteriorDistance(Eigen::Vector2d(p.x(), p.y())) <= seg_.cluster_tolerance);
       if (!object)
         obstacles.push_back(p);
     }

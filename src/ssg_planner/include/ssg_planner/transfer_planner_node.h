@@ -12,7 +12,8 @@
 ///
 /// Parameters (private): scene (required), robots_dir; remote_arm_planners (false): plan
 /// each leg's motion on the arm's planner node (service <arm_planners_ns><arm>/plan_arm_motion,
-/// arm_planners_ns "/" by default) instead of here.
+/// arm_planners_ns "/" by default) instead of here; use_octomap (false): the occupied
+/// voxels of octomap (ssg_msgs/OctomapBinary, from perception) are obstacles too.
 /// Actions: plan_transfer (ssg_msgs/PlanTransfer), plan_transfers (ssg_msgs/PlanTransfers).
 /// Subscribes: graph (ssg_msgs/SharedSpaceGraph: the arms' base poses),
 /// obstacles (ssg_msgs/ObstacleArray, in the graph frame). Publishes plan_markers
@@ -22,6 +23,7 @@
 #include <actionlib/server/action_server.h>
 #include <ros/ros.h>
 #include <ssg_msgs/ObstacleArray.h>
+#include <ssg_msgs/OctomapBinary.h>
 #include <ssg_msgs/PlanTransferAction.h>
 #include <ssg_msgs/PlanTransfersAction.h>
 #include <ssg_msgs/SharedSpaceGraph.h>
@@ -38,6 +40,11 @@
 #include <variant>
 
 #include "ssg_core/manipulation.h"
+
+namespace octomap
+{
+class OcTree;
+}
 
 namespace ssg
 {
@@ -61,6 +68,7 @@ private:
   void onCancel(Handle gh);
   void onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg);
   void onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg);
+  void onOctomap(const ssg_msgs::OctomapBinary::ConstPtr& msg);
   void work();
   /// Applies the base poses, graph version and obstacles that came since the last plan
   /// (each may be empty).
@@ -91,13 +99,15 @@ private:
   std::map<int, Eigen::Isometry3d> pending_bases_;  // by graph node, the latest good pose of each
   std::optional<std::uint64_t> pending_graph_version_;
   std::optional<std::vector<Obstacle>> pending_obstacles_;  // checked, in the graph frame
+  std::shared_ptr<octomap::OcTree> pending_octree_;         // the latest octomap read, not yet applied
+  std::shared_ptr<const octomap::OcTree> octree_, applied_octree_;  // the worker's: the latest, and the planner's
   std::optional<AnyGoal> active_;  // the goal being planned
   std::atomic<bool> cancel_active_{false};
   std::mutex queue_mutex_;
   std::condition_variable queue_cv_;
   bool stopping_ = false;
 
-  ros::Subscriber graph_sub_, obstacle_sub_;
+  ros::Subscriber graph_sub_, obstacle_sub_, octomap_sub_;
   ros::Publisher plan_markers_pub_;  // the latest plan's markers (planMarkers), latched
   std::unique_ptr<Server> server_;
   std::unique_ptr<TasksServer> tasks_server_;

@@ -1,8 +1,10 @@
 #include "ssg_planner/transfer_planner_node.h"
 
+#include <octomap/OcTree.h>
 #include <ssg_msgs/ResultCode.h>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "ssg_planner/conversions.h"
@@ -68,6 +70,10 @@ TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh
   graph_sub_ = nh_.subscribe("graph", WORLD_QUEUE, &TransferPlannerNode::onGraph, this);
   plan_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("plan_markers", 1, true);
   obstacle_sub_ = nh_.subscribe("obstacles", WORLD_QUEUE, &TransferPlannerNode::onObstacles, this);
+  bool use_octomap = false;
+  pnh_.param("use_octomap", use_octomap, false);
+  if (use_octomap)
+    octomap_sub_ = nh_.subscribe("octomap", WORLD_QUEUE, &TransferPlannerNode::onOctomap, this);
   worker_ = std::thread([this] { work(); });
   server_ = std::make_unique<Server>(
       nh_, "plan_transfer", [this](GoalHandle gh) { onGoal<ssg_msgs::PlanTransferFeedback>(gh); },
@@ -170,6 +176,35 @@ void TransferPlannerNode::onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& m
   queue_cv_.notify_one();
 }
 
+void TransferPlannerNode::onOctomap(const ssg_msgs::OctomapBinary::ConstPtr& msg)
+{
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != frame_)
+  {
+    ROS_WARN("transfer_planner: ignoring an octomap in frame '%s' (the graph frame is '%s')",
+             msg->header.frame_id.c_str(), frame_.c_str());
+    return;
+  }
+  if (!(msg->resolution > 0.0) || !std::isfinite(msg->resolution) || msg->data.empty())
+  {
+    ROS_WARN("transfer_planner: ignoring an octomap with resolution %g and %zu bytes", msg->resolution,
+             msg->data.size());
+    return;
+  }
+  auto tree = std::make_shared<octomap::OcTree>(msg->resolution);
+  std::istringstream in(std::string(msg->data.begin(), msg->data.end()));
+  if (!tree->readBinaryData(in))
+  {
+    ROS_WARN("transfer_planner: ignoring an octomap that does not read as OctoMap's binary format");
+    return;
+  }
+  tree->updateInnerOccupancy();
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    pending_octree_ = std::move(tree);
+  }
+  queue_cv_.notify_one();
+}
+
 void TransferPlannerNode::applyPending(const std::map<int, Eigen::Isometry3d>& bases,
                                        std::optional<std::uint64_t> graph_version,
                                        std::optional<std::vector<Obstacle>> obstacles)
@@ -185,6 +220,11 @@ void TransferPlannerNode::applyPending(const std::map<int, Eigen::Isometry3d>& b
   }
   if (changed && planner_)
     planner_->update();  // (far cheaper than building it anew)
+  if (planner_ && octree_ != applied_octree_)
+  {
+    planner_->collisionWorld().setOctree(octree_);
+    applied_octree_ = octree_;
+  }
 }
 
 void TransferPlannerNode::work()
@@ -198,13 +238,16 @@ void TransferPlannerNode::work()
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
       queue_cv_.wait(lock, [this] {
-        return stopping_ || !queue_.empty() || pending_graph_version_ || pending_obstacles_;
+        return stopping_ || !queue_.empty() || pending_graph_version_ || pending_obstacles_ || pending_octree_;
       });
       if (stopping_)
         return;
       bases.swap(pending_bases_);
       graph_version.swap(pending_graph_version_);
       obstacles.swap(pending_obstacles_);
+      if (pending_octree_)
+        octree_ = std::move(pending_octree_);
+      pending_octree_.reset();
       if (!queue_.empty())
       {
         gh = queue_.front();
@@ -254,6 +297,9 @@ ManipulationPlanner& TransferPlannerNode::planner()
   if (!planner_)
   {
     planner_ = std::make_unique<ManipulationPlanner>(*world_);
+    if (octree_)
+      planner_->collisionWorld().setOctree(octree_);
+    applied_octree_ = octree_;
     if (remote_)
       planner_->setMotionPlanner([this](std::size_t arm, const std::vector<double>& start,
                                         const std::vector<double>& to, const PlanOptions& options) {
