@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -67,35 +66,21 @@ int main(int argc, char** argv)
       std::vector<Eigen::Vector3f> pts;
       for (std::size_t i = 0; i < c.xyz.size() / 3; ++i)
         pts.push_back(c.optical_in_world.cast<float>() * Eigen::Vector3f(c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2]));
-      std::vector<ssg::Obstacle> self;
-      std::set<std::size_t> done;
-      for (const auto& arm : world.arms())
-        if (done.insert(arm.robot).second)
-        {
-          const std::string robot = world.scene().robots[arm.robot].name;
-          const auto s = ssg_perception::linkShapes(arm.model->urdfModel(), robot, [&](const std::string& link) {
-            return std::optional<Eigen::Isometry3d>(sim.linkPose(robot + "/" + link));
-          });
-          self.insert(self.end(), s.begin(), s.end());
-        }
+      const auto self = ssg_perception::robotShapes(
+          world, [&](const std::string& frame) { return std::optional<Eigen::Isometry3d>(sim.linkPose(frame)); });
       std::vector<double> f, vx, pl, cl, fi, tot, oct, all;
       ssg_perception::Segmentation seg;
-      ssg_perception::ObstacleMapOptions mo;  // the workspace the node uses: the arms' reach spheres' box
-      Eigen::AlignedBox3d box;
-      for (const auto& n : world.graph().nodes())
-      {
-        box.extend(n.center - Eigen::Vector3d::Constant(n.arm.sphere.radius));
-        box.extend(n.center + Eigen::Vector3d::Constant(n.arm.sphere.radius));
-      }
-      box.min().z() = std::max(box.min().z(), 0.02);
-      mo.bounds = box;
+      // the workspace the node uses: the arms' reach spheres' box
+      ssg_perception::SegmentOptions so;
+      ssg_perception::ObstacleMapOptions mo;
+      so.workspace = mo.bounds = ssg_perception::armsWorkspace(world);
       ssg_perception::ObstacleMap map(mo);
       std::size_t inserted = 0;
-      map.insert(ssg_perception::segment(pts, self).seen, c.optical_in_world.translation());  // (the map as it runs)
+      map.insert(ssg_perception::segment(pts, self, so).seen, c.optical_in_world.translation());  // (the map as it runs)
       for (int r = 0; r < runs; ++r)
       {
         const auto t0 = std::chrono::steady_clock::now();
-        seg = ssg_perception::segment(pts, self);
+        seg = ssg_perception::segment(pts, self, so);
         const auto t1 = std::chrono::steady_clock::now();
         inserted = map.insert(seg.seen, c.optical_in_world.translation());
         const auto t2 = std::chrono::steady_clock::now();

@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <map>
-#include <set>
 
 #include "ssg_perception/segmentation.h"
 #include "ssg_sim/camera.h"
@@ -44,20 +43,8 @@ std::vector<Eigen::Vector3f> headCloud(ssg_sim::SimWorld& sim, double pan, doubl
 /// Every robot's links at the simulator's poses.
 std::vector<ssg::Obstacle> selfShapes(const ssg_sim::SimWorld& sim)
 {
-  std::vector<ssg::Obstacle> out;
-  const ssg::World& w = sim.world();
-  std::set<std::size_t> done;
-  for (const auto& arm : w.arms())
-  {
-    if (!done.insert(arm.robot).second)
-      continue;
-    const std::string robot = w.scene().robots[arm.robot].name;
-    const auto shapes = ssg_perception::linkShapes(arm.model->urdfModel(), robot, [&](const std::string& link) {
-      return std::optional<Eigen::Isometry3d>(sim.linkPose(robot + "/" + link));
-    });
-    out.insert(out.end(), shapes.begin(), shapes.end());
-  }
-  return out;
+  return ssg_perception::robotShapes(
+      sim.world(), [&](const std::string& frame) { return std::optional<Eigen::Isometry3d>(sim.linkPose(frame)); });
 }
 
 /// Each thing of @p names (objects or static bodies of the scene) found as what it is,

@@ -92,6 +92,8 @@ OutlineFit fitOutline(const std::vector<Eigen::Vector2d>& xy);
 #include <optional>
 #include <urdf_model/model.h>
 
+#include "ssg_core/world.h"
+
 namespace ssg_perception
 {
 /// A robot's links as shapes in the world, for the self filter: each link's collision
@@ -99,6 +101,13 @@ namespace ssg_perception
 /// for are left out).
 std::vector<ssg::Obstacle> linkShapes(const urdf::ModelInterface& model, const std::string& robot,
                                       const std::function<std::optional<Eigen::Isometry3d>(const std::string&)>& link_pose);
+/// Every robot of @p world's scene as linkShapes has it, @p frame_pose giving each link's
+/// pose by its frame, "<robot>/<link>" (as the simulator's tf names them).
+std::vector<ssg::Obstacle> robotShapes(
+    const ssg::World& world, const std::function<std::optional<Eigen::Isometry3d>(const std::string&)>& frame_pose);
+/// The arms' workspace: the box round their reach spheres, from 2 cm above the floor
+/// (the floor is not an obstacle); empty for a world without arms.
+Eigen::AlignedBox3d armsWorkspace(const ssg::World& world);
 }  // namespace ssg_perception
 
 namespace ssg_perception

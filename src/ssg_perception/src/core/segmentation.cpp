@@ -384,6 +384,38 @@ std::vector<ssg::Obstacle> linkShapes(const urdf::ModelInterface& model, const s
   }
   return out;
 }
+std::vector<ssg::Obstacle> robotShapes(
+    const ssg::World& world, const std::function<std::optional<Eigen::Isometry3d>(const std::string&)>& frame_pose)
+{
+  std::vector<ssg::Obstacle> out;
+  std::vector<bool> done(world.scene().robots.size(), false);
+  for (const auto& arm : world.arms())
+  {
+    if (done[arm.robot])
+      continue;
+    done[arm.robot] = true;
+    const std::string robot = world.scene().robots[arm.robot].name;
+    const auto s = linkShapes(arm.model->urdfModel(), robot,
+                              [&](const std::string& link) { return frame_pose(robot + "/" + link); });
+    out.insert(out.end(), s.begin(), s.end());
+  }
+  return out;
+}
+
+Eigen::AlignedBox3d armsWorkspace(const ssg::World& world)
+{
+  Eigen::AlignedBox3d box;
+  for (const auto& n : world.graph().nodes())
+  {
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(n.arm.sphere.radius);
+    box.extend(n.center - r);
+    box.extend(n.center + r);
+  }
+  if (!box.isEmpty())
+    box.min().z() = std::max(box.min().z(), 0.02);
+  return box;
+}
+
 std::vector<std::string> ObjectTracker::update(const std::vector<DetectedObject>& objects)
 {
   std::vector<std::string> ids(objects.size());

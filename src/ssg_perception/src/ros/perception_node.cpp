@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <set>
 #include <stdexcept>
 
 #include "ssg_planner/conversions.h"
@@ -35,17 +34,9 @@ PerceptionNode::PerceptionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   ObstacleMapOptions mo;
   mo.resolution = positive(pnh_, "resolution", mo.resolution);
   mo.max_range = positive(pnh_, "max_range", mo.max_range);
-  // the arms' workspace: the box round their reach spheres
-  Eigen::AlignedBox3d box;
-  for (const auto& n : world_.graph().nodes())
-  {
-    const Eigen::Vector3d r = Eigen::Vector3d::Constant(n.arm.sphere.radius);
-    box.extend(n.center - r);
-    box.extend(n.center + r);
-  }
+  const Eigen::AlignedBox3d box = armsWorkspace(world_);
   if (!box.isEmpty())
   {
-    box.min().z() = std::max(box.min().z(), 0.02);  // (the floor is not an obstacle)
     seg_.workspace = box;
     mo.bounds = box;
   }
@@ -131,28 +122,19 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
     if (pts.empty())
       return stale(msg->header, "no valid point (all NaN)");
     // ---- the robots' links where tf has them -----------------------------------------------
-    std::vector<ssg::Obstacle> self;
-    std::set<std::size_t> robots;
     int missing = 0;
-    for (const auto& arm : world_.arms())
-      if (robots.insert(arm.robot).second)
+    const std::vector<ssg::Obstacle> self = robotShapes(world_, [&](const std::string& link_frame) {
+      try
       {
-        const std::string robot = world_.scene().robots[arm.robot].name;
-        const auto s = linkShapes(arm.model->urdfModel(), robot, [&](const std::string& link) {
-          try
-          {
-            return std::optional<Eigen::Isometry3d>(
-                ssg::fromMsg(tf_.lookupTransform(frame_, robot + "/" + link, msg->header.stamp, ros::Duration(0.05))
-                                 .transform));
-          }
-          catch (const tf2::TransformException&)
-          {
-            ++missing;
-            return std::optional<Eigen::Isometry3d>();
-          }
-        });
-        self.insert(self.end(), s.begin(), s.end());
+        return std::optional<Eigen::Isometry3d>(
+            ssg::fromMsg(tf_.lookupTransform(frame_, link_frame, msg->header.stamp, ros::Duration(0.05)).transform));
       }
+      catch (const tf2::TransformException&)
+      {
+        ++missing;
+        return std::optional<Eigen::Isometry3d>();
+      }
+    });
     if (missing > 0)
       ROS_WARN_THROTTLE(10.0, "perception: %d robot links not on tf; their points are not filtered out", missing);
     // ---- segment, track, map --------------------------------------------------------------
