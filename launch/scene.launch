@@ -1,6 +1,8 @@
 <launch>
-  <!-- A scene run in the simulator: ssg_sim (simulated time on /clock), the scene's
-       bodies as obstacles (until perception exists), the D-SSG, the transfer planner,
+  <!-- A scene run in the simulator: ssg_sim (simulated time on /clock), with
+       perception:=true the perception node on the camera's cloud (the objects to move,
+       the obstacles seen, the octree; else the scene's bodies as obstacles), the D-SSG,
+       the transfer planner,
        the execution monitor (action execute_transfer), RViz with gui:=true (scene_rviz). The scene
        launch files (launch/<scene>.launch) and demo.launch include this one.
        roslaunch launch/scene.launch scene:=$(pwd)/config/scenes/movo_two_tables.yaml gui:=true -->
@@ -13,6 +15,10 @@
   <arg name="remote_arm_planners" default="false" doc="legs planned by the arms' planner nodes"/>
   <arg name="max_replans" default="3"/>
   <arg name="contact_depth" default="0.001" doc="arm contacts deeper than this go on /ssg_sim/arm_contacts [m]"/>
+  <arg name="perception" default="false"
+       doc="perception on the camera's cloud: the objects to move where it finds them, the obstacles it sees
+            in the D-SSG's weights, its octree in the planner's collision world"/>
+  <arg name="clouds" default="[/head_kinect/depth/points]" doc="the cameras' clouds perception takes (a YAML list)"/>
 
   <param name="/use_sim_time" value="true"/>
 
@@ -25,11 +31,19 @@
     <param name="contact_depth" value="$(arg contact_depth)"/>
   </node>
 
+  <node if="$(arg perception)" pkg="ssg_perception" type="perception_node" name="perception" output="screen">
+    <param name="scene" value="$(arg scene)"/>
+    <param name="robots_dir" value="$(arg robots_dir)"/>
+    <rosparam param="clouds" subst_value="true">$(arg clouds)</rosparam>
+  </node>
+
   <include file="$(dirname)/dssg.launch">
     <arg name="scene" value="$(arg scene)"/>
     <arg name="robots_dir" value="$(arg robots_dir)"/>
     <arg name="gui" value="false"/>
     <arg name="remote_arm_planners" value="$(arg remote_arm_planners)"/>
+    <arg name="obstacles_from_scene" value="$(eval not arg('perception'))"/>
+    <arg name="perception" value="$(arg perception)"/>
   </include>
 
   <!-- RViz: the robots (their tool links' trails: the executed paths), the simulated

@@ -12,7 +12,9 @@ robots:
     base_pose: {xyz: [-0.30, 0.40, 0.0], rpy: [0, 0, -0.3]}
     mobile: true
     base_frame: movo/base_link
-    joints: {linear_joint: 0.35, pan_joint: 0.0, tilt_joint: 0.0}
+    # The head turned to table2 (pan 0.8, tilt 0.5 rad): the Kinect sees the pringles and
+    # the clutter round it (the overhead camera below sees table3 and the cereal).
+    joints: {linear_joint: 0.35, pan_joint: 0.8, tilt_joint: 0.5}
     arms:
       # The thesis's movo_homed configuration.
       - name: right
@@ -45,6 +47,17 @@ cameras:
   - name: head_kinect
     parent: movo/kinect_optical_frame
     pose: {xyz: [0, 0, 0]}
+    width: 640
+    height: 480
+    fov: 1.0122
+    range: [0.4, 4.0]
+    rate: 5
+    noise: 0.002
+  # A Kinect on the ceiling, 1.15 m over table3, looking straight down (its optical z axis
+  # the world's -z): the head's view cuts the cereal at the image's edge.
+  - name: overhead_kinect
+    parent: world
+    pose: {xyz: [0.5, 1.05, 1.89], rpy: [3.141592653589793, 0, 0]}
     width: 640
     height: 480
     fov: 1.0122

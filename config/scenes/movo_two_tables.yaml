@@ -14,7 +14,8 @@ robots:
     base_pose: {xyz: [-0.30, 0.40, 0.0], rpy: [0, 0, -0.3]}
     mobile: true
     base_frame: movo/base_link
-    joints: {linear_joint: 0.35, pan_joint: 0.0, tilt_joint: 0.0}
+    # The head turned to table2 (pan 0.3, tilt 0.5 rad), so that the Kinect sees the pringles.
+    joints: {linear_joint: 0.35, pan_joint: 0.3, tilt_joint: 0.5}
     arms:
       # The thesis's movo_homed configuration.
       - name: right

@@ -16,5 +16,6 @@ int32 TIMED_OUT = -13           # the planner ran out of time
 int32 NO_MEET_POINT = -14       # no feasible meet point for a pair of successive arms
 int32 CANCELED = -15            # the request was canceled while it was planned (or run)
 int32 EXECUTION_FAILED = -16    # a leg or a gripper command failed on the arms, replans used up
+int32 OBJECT_NOT_SEEN = -17     # the planner takes objects from perception, and it has not found this one
 
 int32 val

@@ -2,9 +2,9 @@
 // simulator, the head turned to the tables) to supports and objects, with the time of
 // each stage (self filter and crop, voxel grid, RANSAC planes, Euclidean clusters and
 // merges, outline fits), then the obstacle map's update with every point not the
-// robot's (2 cm OctoMap, ray casting from the camera within the arms' workspace, each
-// point discretised to its voxel first; the node also leaves out the objects to be
-// manipulated) and its insertion throughput in the cloud's points per second. Medians
+// robot's (2 cm OctoMap, ray casting from the camera within the arms' workspace, one
+// ray per voxel the points fall in; the node marks all but the objects to be manipulated
+// and the supports' tops, whose rays only clear) and its insertion throughput in the cloud's points per second. Medians
 // of --runs runs, one thread.
 // Usage: bench_perception [--runs N] SCENE.yaml:PAN:TILT...
 #include <algorithm>
@@ -33,7 +33,7 @@ int main(int argc, char** argv)
   try
   {
     int runs = 21;
-    std::vector<std::string> views;
+    std::vector<std::string> views, found;  // (found: each view's objects, listed after the table)
     for (int i = 1; i < argc; ++i)
     {
       const std::string a = argv[i];
@@ -76,13 +76,21 @@ int main(int argc, char** argv)
       so.workspace = mo.bounds = ssg_perception::armsWorkspace(world);
       ssg_perception::ObstacleMap map(mo);
       std::size_t inserted = 0;
-      map.insert(ssg_perception::segment(pts, self, so).seen, c.optical_in_world.translation());  // (the map as it runs)
+      // the points as the node splits them (its held-out objects aside: marked here)
+      const auto split = [&](const ssg_perception::Segmentation& s) {
+        return ssg_perception::mapPoints(s, {}, false, mo.resolution, so.cluster_tolerance);
+      };
+      {
+        const auto mp = split(ssg_perception::segment(pts, self, so));
+        map.insert(mp.marked, c.optical_in_world.translation(), mp.clearing);  // (the map as it runs)
+      }
       for (int r = 0; r < runs; ++r)
       {
         const auto t0 = std::chrono::steady_clock::now();
         seg = ssg_perception::segment(pts, self, so);
         const auto t1 = std::chrono::steady_clock::now();
-        inserted = map.insert(seg.seen, c.optical_in_world.translation());
+        const auto mp = split(seg);
+        inserted = map.insert(mp.marked, c.optical_in_world.translation(), mp.clearing);
         const auto t2 = std::chrono::steady_clock::now();
         tot.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
         oct.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
@@ -95,7 +103,24 @@ int main(int argc, char** argv)
                   world.scene().name.c_str(), pan, tilt, seg.points_in, seg.after_crop, seg.after_voxel,
                   seg.supports.size(), seg.objects.size(), median(f), median(vx), median(pl), median(cl), median(fi),
                   median(tot), inserted, median(oct), median(all), seg.seen.size() / (1e-3 * median(oct)));
+      std::string line = "- " + world.scene().name + " at pan " + v.substr(c1 + 1, c2 - c1 - 1) + ", tilt " +
+                         v.substr(c2 + 1) + ":";
+      for (const auto& d : seg.objects)
+      {
+        char buf[160];
+        const Eigen::Vector3d p = d.pose.translation();
+        std::snprintf(buf, sizeof buf, " %s at (%.3f, %.3f, %.3f) [", ssg::Shape::typeName(d.shape.type), p.x(), p.y(),
+                      p.z());
+        line += buf;
+        for (std::size_t k = 0; k < d.shape.dimensions.size(); ++k)
+          line += (k ? " " : "") + std::to_string(d.shape.dimensions[k]).substr(0, 5);
+        line += "];";
+      }
+      found.push_back(seg.objects.empty() ? line + " nothing" : line);
     }
+    std::printf("\nObjects found (class, centre [m], sizes: a box's x y z, a cylinder's radius and length [m]):\n\n");
+    for (const auto& l : found)
+      std::printf("%s\n", l.c_str());
     return 0;
   }
   catch (const std::exception& e)

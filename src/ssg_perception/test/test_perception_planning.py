@@ -2,7 +2,8 @@
 """rostest: the transfer planner's collision world takes perception's octree. A goal on
 table2, in the camera's view, plans; a box that a disturbance puts there shows in the
 octree, and the next plan to that goal is refused as inside its voxels
-(GOAL_IN_COLLISION, naming the octree): the scene file knows nothing of the box."""
+(GOAL_IN_COLLISION, naming the octree or perception's obstacle): the scene file knows
+nothing of the box."""
 import time
 import unittest
 
@@ -45,7 +46,8 @@ class TestPerceptionPlanning(unittest.TestCase):
         rospy.sleep(3.0)  # a second or two for the octree, then the planner takes it
         after = self.plan()
         self.assertEqual(after.result.val, ResultCode.GOAL_IN_COLLISION, after.message)
-        self.assertIn("octree", after.message)
+        # (the octree's voxels, or the box as perception's obstacle: it stands on the table)
+        self.assertTrue("octree" in after.message or "obstacle/seen_" in after.message, after.message)
 
 
 if __name__ == "__main__":

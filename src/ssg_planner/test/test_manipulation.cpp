@@ -1184,13 +1184,13 @@ TEST(Manipulation, OverlapWaitsWhereArmsWouldMeet)
   // The cereal of the three tables: the receiver's first leg could start at once (its
   // arm is free), but on some seeds it would then meet the giver taking the cereal out
   // of its clutter; the space-time check has it start later, where the plan replays
-  // clean. (Seeds 1 to 6: on seed 2, started at 0 the giver's knuckle touches the
-  // receiver's wrist.)
+  // clean. (Seeds 1 to 16: with the head turned to the tables, seed 14 is the one
+  // where, started at 0, the receiver touches the giver.)
   const ssg::World world = load("movo_three_tables");
   ssg::ManipulationPlanner planner(world);
   const auto& task = world.scene().tasks.at(1);
   int would_meet = 0;
-  for (std::uint64_t seed = 1; seed <= 6; ++seed)
+  for (std::uint64_t seed = 1; seed <= 16; ++seed)
   {
     SCOPED_TRACE("seed " + std::to_string(seed));
     ssg::ManipulationOptions o;

@@ -53,6 +53,13 @@ struct DetectedObject
 /// shapes): the same class, every dimension within @p tolerance (a box's sides in either
 /// order).
 bool matchesModel(const DetectedObject& d, const std::vector<ssg::Shape>& models, double tolerance = 0.015);
+/// The index of the first of @p models that @p shape (a detection's) matches as
+/// matchesModel has it, -1 if none.
+int matchingModel(const ssg::Shape& shape, const std::vector<ssg::Shape>& models, double tolerance = 0.015);
+/// The pose of @p model (a scene object's shape, its sides in the scene's order) that a
+/// detection of it at @p detected (x along its longer side) shows: turned a quarter
+/// about z where the model's x side is the shorter one.
+Eigen::Isometry3d poseForModel(const Eigen::Isometry3d& detected, const ssg::Shape& model);
 
 struct Segmentation
 {

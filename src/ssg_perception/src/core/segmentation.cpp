@@ -441,21 +441,34 @@ std::vector<std::string> ObjectTracker::update(const std::vector<DetectedObject>
   known_ = std::move(now);
   return ids;
 }
-bool matchesModel(const DetectedObject& d, const std::vector<ssg::Shape>& models, double tolerance)
+int matchingModel(const ssg::Shape& shape, const std::vector<ssg::Shape>& models, double tolerance)
 {
-  for (const auto& m : models)
+  for (std::size_t i = 0; i < models.size(); ++i)
   {
-    if (m.type != d.shape.type || m.dimensions.size() != d.shape.dimensions.size())
+    const ssg::Shape& m = models[i];
+    if (m.type != shape.type || m.dimensions.size() != shape.dimensions.size())
       continue;
-    std::vector<double> a = m.dimensions, b = d.shape.dimensions;
+    std::vector<double> a = m.dimensions;
     if (m.type == ssg::Shape::BOX && a.size() == 3 && a[1] > a[0])
       std::swap(a[0], a[1]);  // (detections have x along the longer side)
     bool ok = true;
     for (std::size_t k = 0; k < a.size(); ++k)
-      ok = ok && std::abs(a[k] - b[k]) <= tolerance;
+      ok = ok && std::abs(a[k] - shape.dimensions[k]) <= tolerance;
     if (ok)
-      return true;
+      return static_cast<int>(i);
   }
-  return false;
+  return -1;
+}
+
+bool matchesModel(const DetectedObject& d, const std::vector<ssg::Shape>& models, double tolerance)
+{
+  return matchingModel(d.shape, models, tolerance) >= 0;
+}
+
+Eigen::Isometry3d poseForModel(const Eigen::Isometry3d& detected, const ssg::Shape& model)
+{
+  if (model.type != ssg::Shape::BOX || model.dimensions.size() != 3 || model.dimensions[0] >= model.dimensions[1])
+    return detected;
+  return detected * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
 }
 }  // namespace ssg_perception

@@ -3,6 +3,7 @@
 #include <ssg_msgs/OctomapBinary.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -44,25 +45,79 @@ PerceptionNode::PerceptionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
   for (const auto& o : world_.scene().objects)
     models_.push_back(o.shape);
   pnh_.param("supports_in_octree", supports_in_octree_, false);
-  last_.stale = true;
-  last_.message = "no cloud yet";
+  tip_clearance_ = positive(pnh_, "tip_clearance", 0.15);
+  bool publish_obstacles = true;
+  pnh_.param("publish_obstacles", publish_obstacles, true);
+  map_bodies_ = world_.scene().obstacles();
+  std::vector<std::string> clouds{"cloud"};
+  pnh_.param("clouds", clouds, clouds);
+  if (clouds.empty())
+    throw std::runtime_error("parameter ~clouds must name at least one cloud topic");
   objects_pub_ = nh_.advertise<ssg_msgs::DetectedObjects>("detected_objects", 1, true);
   map_pub_ = nh_.advertise<ssg_msgs::OctomapBinary>("octomap", 1, true);
   markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("perception_markers", 1, true);
-  cloud_sub_ = nh_.subscribe("cloud", 1, &PerceptionNode::onCloud, this);
-  ROS_INFO("perception: scene '%s', workspace [%.2f %.2f %.2f] .. [%.2f %.2f %.2f], voxel %.3f m, octree %.3f m",
-           world_.scene().name.c_str(), seg_.workspace.min().x(), seg_.workspace.min().y(), seg_.workspace.min().z(),
+  if (publish_obstacles)
+  {
+    obstacles_pub_ = nh_.advertise<ssg_msgs::ObstacleArray>("obstacles", 1, true);
+    publishObstacles(ros::Time::now());  // the map, until something more is seen
+  }
+  std::string topics;
+  for (std::size_t k = 0; k < clouds.size(); ++k)
+  {
+    View& v = views_.emplace_back();
+    v.topic = nh_.resolveName(clouds[k]);
+    v.sub = nh_.subscribe<sensor_msgs::PointCloud2>(
+        clouds[k], 1, [this, k](const sensor_msgs::PointCloud2::ConstPtr& m) { onCloud(m, k); });
+    topics += (k ? ", " : "") + v.topic;
+  }
+  ROS_INFO("perception: scene '%s', clouds %s, workspace [%.2f %.2f %.2f] .. [%.2f %.2f %.2f], voxel %.3f m, octree "
+           "%.3f m",
+           world_.scene().name.c_str(), topics.c_str(), seg_.workspace.min().x(), seg_.workspace.min().y(), seg_.workspace.min().z(),
            seg_.workspace.max().x(), seg_.workspace.max().y(), seg_.workspace.max().z(), seg_.voxel, mo.resolution);
 }
 
-void PerceptionNode::stale(const std_msgs::Header& header, const std::string& why)
+void PerceptionNode::stale(const std_msgs::Header& header, std::size_t view, const std::string& why)
 {
+  const std::string says = views_.size() > 1 ? views_[view].topic + ": " + why : why;
   ROS_WARN_THROTTLE(5.0, "perception: cloud in '%s' at %.3f: %s; outputs stale", header.frame_id.c_str(),
-                    header.stamp.toSec(), why.c_str());
-  last_.stale = true;
-  last_.message = why;
-  objects_pub_.publish(last_);
-  publishMap(last_.header.stamp, true);
+                    header.stamp.toSec(), says.c_str());
+  publishObjects(last_stamp_, true, says);
+  publishMap(last_stamp_, true);
+}
+
+void PerceptionNode::publishObjects(const ros::Time& stamp, bool is_stale, const std::string& why)
+{
+  ssg_msgs::DetectedObjects out;
+  out.header.stamp = stamp;
+  out.header.frame_id = frame_;
+  out.stale = is_stale;
+  out.message = why;
+  // the objects the scene names first: a thing two cameras see goes out once, by its name
+  // when one of them knows it
+  std::vector<std::pair<const ssg::Obstacle*, const std::string*>> all;
+  for (int named = 1; named >= 0; --named)
+    for (const auto& v : views_)
+      for (std::size_t k = 0; k < v.objects.size(); ++k)
+        if (v.models[k].empty() != static_cast<bool>(named))
+          all.emplace_back(&v.objects[k], &v.models[k]);
+  std::vector<ssg::Obstacle> sent;
+  for (const auto& [o, model] : all)
+  {
+    bool again = false;
+    for (const auto& e : sent)
+      again = again || (e.center() - o->center()).norm() < 0.03;
+    if (again)
+      continue;
+    sent.push_back(*o);
+    out.objects.push_back(ssg::toMsg(*o));
+    out.models.push_back(*model);
+  }
+  for (const auto& v : views_)
+    for (double h : v.support_heights)
+      if (std::none_of(out.support_heights.begin(), out.support_heights.end(),
+                       [&](double e) { return std::abs(e - h) < 0.01; }))
+        out.support_heights.push_back(h);
+  objects_pub_.publish(out);
 }
 
 void PerceptionNode::publishMap(const ros::Time& stamp, bool is_stale)
@@ -78,25 +133,50 @@ void PerceptionNode::publishMap(const ros::Time& stamp, bool is_stale)
   map_pub_.publish(m);
 }
 
-void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
+void PerceptionNode::publishObstacles(const ros::Time& stamp)
 {
+  ssg_msgs::ObstacleArray msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = frame_;
+  for (const auto& b : map_bodies_)
+    msg.obstacles.push_back(ssg::toMsg(b));
+  // (one that two cameras see, once)
+  std::vector<ssg::Obstacle> sent;
+  for (const auto& v : views_)
+    for (auto o : v.perceived.obstacles())
+    {
+      bool again = false;
+      for (const auto& e : sent)
+        again = again || (e.center() - o.center()).norm() < 0.05;
+      if (again)
+        continue;
+      sent.push_back(o);
+      o.id = "seen_" + o.id;
+      msg.obstacles.push_back(ssg::toMsg(o));
+    }
+  obstacles_pub_.publish(msg);
+}
+
+void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg, std::size_t view)
+{
+  View& v = views_[view];
   try
   {
     // ---- the cloud as it must be ----------------------------------------------------------
     if (msg->width == 0 || msg->height == 0)
-      return stale(msg->header, "empty cloud");
+      return stale(msg->header, view, "empty cloud");
     if (msg->height == 1)
-      return stale(msg->header, "unorganised cloud (height 1): a camera's organised cloud is wanted");
+      return stale(msg->header, view, "unorganised cloud (height 1): a camera's organised cloud is wanted");
     int off[3] = {-1, -1, -1};
     for (const auto& f : msg->fields)
       for (int k = 0; k < 3; ++k)
         if (f.name == std::string(1, "xyz"[k]) && f.datatype == sensor_msgs::PointField::FLOAT32 && f.count == 1)
           off[k] = static_cast<int>(f.offset);
     if (off[0] < 0 || off[1] < 0 || off[2] < 0)
-      return stale(msg->header, "no x, y, z float32 fields");
+      return stale(msg->header, view, "no x, y, z float32 fields");
     if (msg->is_bigendian || msg->point_step < 12 || msg->row_step < msg->point_step * msg->width ||
         msg->data.size() < static_cast<std::size_t>(msg->row_step) * msg->height)
-      return stale(msg->header, "its data does not hold width x height points of point_step bytes");
+      return stale(msg->header, view, "its data does not hold width x height points of point_step bytes");
     geometry_msgs::TransformStamped t;
     try
     {
@@ -104,7 +184,7 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
     }
     catch (const tf2::TransformException& e)
     {
-      return stale(msg->header, std::string("no tf from ") + frame_ + " to '" + msg->header.frame_id + "': " + e.what());
+      return stale(msg->header, view, std::string("no tf from ") + frame_ + " to '" + msg->header.frame_id + "': " + e.what());
     }
     const Eigen::Isometry3f T = ssg::fromMsg(t.transform).cast<float>();
     std::vector<Eigen::Vector3f> pts;
@@ -120,7 +200,7 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
           pts.push_back(T * Eigen::Vector3f(xyz[0], xyz[1], xyz[2]));
       }
     if (pts.empty())
-      return stale(msg->header, "no valid point (all NaN)");
+      return stale(msg->header, view, "no valid point (all NaN)");
     // ---- the robots' links where tf has them -----------------------------------------------
     int missing = 0;
     const std::vector<ssg::Obstacle> self = robotShapes(world_, [&](const std::string& link_frame) {
@@ -139,44 +219,71 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
       ROS_WARN_THROTTLE(10.0, "perception: %d robot links not on tf; their points are not filtered out", missing);
     // ---- segment, track, map --------------------------------------------------------------
     const Segmentation seg = segment(pts, self, seg_);
-    const auto ids = tracker_.update(seg.objects);
-    ssg_msgs::DetectedObjects out;
-    out.header.stamp = msg->header.stamp;
-    out.header.frame_id = frame_;
+    std::vector<std::string> ids = v.tracker.update(seg.objects);
+    if (views_.size() > 1)
+      for (auto& id : ids)
+        id = "c" + std::to_string(view) + "/" + id;
+    // the objects to be manipulated: the detections that match a scene object's shape,
+    // and those of a shape that does not where one was found before (in part, an arm in
+    // the way); everything else seen on a support is an obstacle
+    const auto& objects = world_.scene().objects;
+    std::vector<ssg::Obstacle> others;
+    v.objects.clear();
+    v.models.clear();
+    v.support_heights.clear();
     for (std::size_t k = 0; k < seg.objects.size(); ++k)
-      out.objects.push_back(ssg::toMsg(ssg::Obstacle{ids[k], seg.objects[k].shape, seg.objects[k].pose}));
-    for (const auto& s : seg.supports)
-      out.support_heights.push_back(s.height);
-    last_ = out;
-    objects_pub_.publish(out);
-    // the obstacles: all but the objects to be manipulated (the scene's, known by their
-    // shapes); a box that falls in stands on the table as an object would, and is one
-    std::vector<ssg::Obstacle> held_out;  // the objects to be manipulated, 1.5 cm larger
-    for (const auto& d : seg.objects)
-      if (matchesModel(d, models_))
-        held_out.push_back(ssg::Obstacle{"", d.shape, d.pose});
-    std::vector<Eigen::Vector3f> obstacles;
-    obstacles.reserve(seg.seen.size());
-    for (const auto& p : seg.seen)
     {
-      bool object = false;
-      for (const auto& h : held_out)
-        object = object || h.distance(p.cast<double>()) <= 0.015;
-      // a support's top is left out (without ~supports_in_octree): its voxels stand up to
-      // a voxel above it, and an object resting there would be inside them; the tables
-      // are the scene's bodies
-      for (const auto& sup : seg.supports)
-        object = object || (!supports_in_octree_ && std::abs(p.z() - sup.height) <= map_->tree().getResolution() &&
-                            sup.extent.exteriorDistance(Eigen::Vector2d(p.x(), p.y())) <= seg_.cluster_tolerance);
-      if (!object)
-        obstacles.push_back(p);
+      const DetectedObject& d = seg.objects[k];
+      const int m = matchingModel(d.shape, models_);
+      ssg::Obstacle o{ids[k], d.shape, d.pose};
+      if (m >= 0)
+      {
+        o = ssg::Obstacle{ids[k], objects[m].shape, poseForModel(d.pose, objects[m].shape)};
+        last_found_[objects[m].name] = o;
+      }
+      v.objects.push_back(o);
+      v.models.push_back(m >= 0 ? objects[m].name : "");
     }
-    map_->insert(obstacles, T.translation().cast<double>());
+    std::vector<ssg::Obstacle> held_out;  // the objects to be manipulated, for the octree
+    for (const auto& [name, o] : last_found_)
+      held_out.push_back(o);
+    // and what a gripper may hold: a ball round each arm's tip (the octree there stays as
+    // it was; the self filter has the links only)
+    for (const auto& r : world_.scene().robots)
+      for (const auto& a : r.arms)
+        try
+        {
+          const auto t = tf_.lookupTransform(frame_, r.name + "/" + a.tip, msg->header.stamp, ros::Duration(0.05));
+          held_out.push_back(
+              ssg::Obstacle{"", ssg::Shape{ssg::Shape::SPHERE, {tip_clearance_}}, ssg::fromMsg(t.transform)});
+        }
+        catch (const tf2::TransformException&)
+        {
+        }
+    for (std::size_t k = 0; k < seg.objects.size(); ++k)
+    {
+      const ssg::Obstacle o{ids[k], seg.objects[k].shape, seg.objects[k].pose};
+      if (v.models[k].empty() && !partOfKnownObject(o, held_out, 0.03))
+        others.push_back(o);
+      else if (v.models[k].empty())
+        held_out.push_back(o);
+    }
+    for (const auto& s : seg.supports)
+      v.support_heights.push_back(s.height);
+    v.stamp = last_stamp_ = msg->header.stamp;
+    publishObjects(msg->header.stamp, false, "");
+    if (obstacles_pub_ && v.perceived.update(others, map_bodies_, self))
+      publishObstacles(msg->header.stamp);
+    // the octree: all but the objects to be manipulated and what the grippers hold; a box
+    // that falls in stands on the table as an object would, and is one
+    const MapPoints mp = mapPoints(seg, held_out, supports_in_octree_, map_->tree().getResolution(),
+                                   seg_.cluster_tolerance);
+    map_->insert(mp.marked, T.translation().cast<double>(), mp.clearing);
     publishMap(msg->header.stamp, false);
     // markers: the objects, and the occupied voxels as one cube list
     std::vector<ssg::Obstacle> shown;
-    for (std::size_t k = 0; k < seg.objects.size(); ++k)
-      shown.push_back(ssg::Obstacle{ids[k], seg.objects[k].shape, seg.objects[k].pose});
+    for (const auto& w : views_)
+      shown.insert(shown.end(), w.objects.begin(), w.objects.end());
     std_msgs::ColorRGBA green, grey;
     green.g = 0.9f, green.r = 0.2f, green.b = 0.2f, green.a = 0.8f;
     grey.r = grey.g = grey.b = 0.7f, grey.a = 0.5f;
@@ -185,7 +292,8 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
     const auto objs = ssg::bodyMarkers(shown, "detected_objects", green, frame_, msg->header.stamp);
     markers.markers.insert(markers.markers.end(), objs.markers.begin(), objs.markers.end());
     visualization_msgs::Marker voxels;
-    voxels.header = out.header;
+    voxels.header.stamp = msg->header.stamp;
+    voxels.header.frame_id = frame_;
     voxels.ns = "occupied_voxels";
     voxels.type = visualization_msgs::Marker::CUBE_LIST;
     voxels.pose.orientation.w = 1.0;
@@ -198,7 +306,7 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg)
   }
   catch (const std::exception& e)  // a node never dies on a bad message
   {
-    stale(msg->header, std::string("unexpected failure: ") + e.what());
+    stale(msg->header, view, std::string("unexpected failure: ") + e.what());
   }
 }
 }  // namespace ssg_perception

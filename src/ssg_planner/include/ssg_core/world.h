@@ -60,6 +60,9 @@ public:
   double graphBuildMs() const { return graph_build_ms_; }
   /// The current pose of an object (the scene's, unless a disturbance moved it).
   const Eigen::Isometry3d& objectPose(const std::string& object) const;
+  /// Puts @p object at @p pose (where perception found it). @throws SceneError for an
+  /// object the scene does not have.
+  void setObjectPose(const std::string& object, const Eigen::Isometry3d& pose);
 
 private:
   Scene scene_;

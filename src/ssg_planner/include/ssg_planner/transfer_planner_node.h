@@ -13,7 +13,11 @@
 /// Parameters (private): scene (required), robots_dir; remote_arm_planners (false): plan
 /// each leg's motion on the arm's planner node (service <arm_planners_ns><arm>/plan_arm_motion,
 /// arm_planners_ns "/" by default) instead of here; use_octomap (false): the occupied
-/// voxels of octomap (ssg_msgs/OctomapBinary, from perception) are obstacles too.
+/// voxels of octomap (ssg_msgs/OctomapBinary, from perception) are obstacles too;
+/// objects_from_perception (false): each scene object is where perception last found it
+/// (detected_objects, ssg_msgs/DetectedObjects: the detection named by its model, the one
+/// nearest to where the object was before), not where the scene file has it, and a goal
+/// for one not found within object_wait (3 s) ends OBJECT_NOT_SEEN (unless an arm holds it).
 /// Actions: plan_transfer (ssg_msgs/PlanTransfer), plan_transfers (ssg_msgs/PlanTransfers).
 /// Subscribes: graph (ssg_msgs/SharedSpaceGraph: the arms' base poses),
 /// obstacles (ssg_msgs/ObstacleArray, in the graph frame). Publishes plan_markers
@@ -22,6 +26,7 @@
 
 #include <actionlib/server/action_server.h>
 #include <ros/ros.h>
+#include <ssg_msgs/DetectedObjects.h>
 #include <ssg_msgs/ObstacleArray.h>
 #include <ssg_msgs/OctomapBinary.h>
 #include <ssg_msgs/PlanTransferAction.h>
@@ -35,6 +40,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <variant>
@@ -69,6 +75,12 @@ private:
   void onGraph(const ssg_msgs::SharedSpaceGraph::ConstPtr& msg);
   void onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg);
   void onOctomap(const ssg_msgs::OctomapBinary::ConstPtr& msg);
+  void onDetectedObjects(const ssg_msgs::DetectedObjects::ConstPtr& msg);
+  /// Puts each scene object that perception found where it was found (the sighting
+  /// nearest to where it was before); @return whether one moved.
+  bool applySightings(std::map<std::string, std::vector<Eigen::Isometry3d>> sightings);
+  /// Whether perception has found @p object, waiting up to ~object_wait for it.
+  bool waitToSee(const std::string& object);
   void work();
   /// Applies the base poses, graph version and obstacles that came since the last plan
   /// (each may be empty).
@@ -99,6 +111,10 @@ private:
   std::map<int, Eigen::Isometry3d> pending_bases_;  // by graph node, the latest good pose of each
   std::optional<std::uint64_t> pending_graph_version_;
   std::optional<std::vector<Obstacle>> pending_obstacles_;  // checked, in the graph frame
+  std::optional<std::map<std::string, std::vector<Eigen::Isometry3d>>> pending_sightings_;  // by scene object
+  bool objects_from_perception_ = false;
+  double object_wait_ = 3.0;  // [s]
+  std::set<std::string> seen_;  // the scene objects perception has found (objects_from_perception)
   std::shared_ptr<octomap::OcTree> pending_octree_;         // the latest octomap read, not yet applied
   std::shared_ptr<const octomap::OcTree> octree_, applied_octree_;  // the worker's: the latest, and the planner's
   std::optional<AnyGoal> active_;  // the goal being planned
@@ -107,7 +123,7 @@ private:
   std::condition_variable queue_cv_;
   bool stopping_ = false;
 
-  ros::Subscriber graph_sub_, obstacle_sub_, octomap_sub_;
+  ros::Subscriber graph_sub_, obstacle_sub_, octomap_sub_, objects_sub_;
   ros::Publisher plan_markers_pub_;  // the latest plan's markers (planMarkers), latched
   std::unique_ptr<Server> server_;
   std::unique_ptr<TasksServer> tasks_server_;

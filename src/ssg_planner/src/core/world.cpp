@@ -77,6 +77,14 @@ const Eigen::Isometry3d& World::objectPose(const std::string& object) const
   return it->second;
 }
 
+void World::setObjectPose(const std::string& object, const Eigen::Isometry3d& pose)
+{
+  auto it = object_poses_.find(object);
+  if (it == object_poses_.end())
+    throw SceneError("no object '" + object + "'");
+  it->second = pose;
+}
+
 World World::load(const std::string& scene_file, const WorldOptions& options)
 {
   World w;

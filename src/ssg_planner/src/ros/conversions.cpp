@@ -284,6 +284,7 @@ ssg_msgs::ManipulationPlan toMsg(const World& world, const TaskPlan& tp)
 {
   ssg_msgs::ManipulationPlan m;
   m.object = tp.object;
+  m.object_start = toMsg(tp.object_start);
   for (int a : tp.sequence)
     m.arm_sequence.push_back(world.arms()[a].id);
   for (const auto& p : tp.meet_points)

@@ -74,6 +74,12 @@ TransferPlannerNode::TransferPlannerNode(ros::NodeHandle nh, ros::NodeHandle pnh
   pnh_.param("use_octomap", use_octomap, false);
   if (use_octomap)
     octomap_sub_ = nh_.subscribe("octomap", WORLD_QUEUE, &TransferPlannerNode::onOctomap, this);
+  pnh_.param("objects_from_perception", objects_from_perception_, false);
+  pnh_.param("object_wait", object_wait_, 3.0);
+  if (!(object_wait_ >= 0.0) || !std::isfinite(object_wait_))
+    throw std::runtime_error("parameter ~object_wait must be finite and >= 0");
+  if (objects_from_perception_)
+    objects_sub_ = nh_.subscribe("detected_objects", WORLD_QUEUE, &TransferPlannerNode::onDetectedObjects, this);
   worker_ = std::thread([this] { work(); });
   server_ = std::make_unique<Server>(
       nh_, "plan_transfer", [this](GoalHandle gh) { onGoal<ssg_msgs::PlanTransferFeedback>(gh); },
@@ -205,6 +211,81 @@ void TransferPlannerNode::onOctomap(const ssg_msgs::OctomapBinary::ConstPtr& msg
   queue_cv_.notify_one();
 }
 
+void TransferPlannerNode::onDetectedObjects(const ssg_msgs::DetectedObjects::ConstPtr& msg)
+{
+  if (msg->stale)
+    return;  // (the objects stay where they were last found)
+  if (!msg->header.frame_id.empty() && msg->header.frame_id != frame_)
+  {
+    ROS_WARN_THROTTLE(10.0, "transfer_planner: ignoring detected objects in frame '%s' (the graph frame is '%s')",
+                      msg->header.frame_id.c_str(), frame_.c_str());
+    return;
+  }
+  if (msg->models.size() != msg->objects.size())
+  {
+    ROS_WARN_THROTTLE(10.0, "transfer_planner: ignoring detected objects: %zu models for %zu objects",
+                      msg->models.size(), msg->objects.size());
+    return;
+  }
+  std::map<std::string, std::vector<Eigen::Isometry3d>> sightings;
+  for (std::size_t k = 0; k < msg->objects.size(); ++k)
+  {
+    Eigen::Isometry3d pose;
+    std::string why;
+    if (msg->models[k].empty() || !world_->scene().object(msg->models[k]))
+      continue;
+    if (!fromMsg(msg->objects[k].pose, pose, why))
+    {
+      ROS_WARN_THROTTLE(10.0, "transfer_planner: ignoring detected object '%s': pose: %s",
+                        msg->objects[k].id.c_str(), why.c_str());
+      continue;
+    }
+    sightings[msg->models[k]].push_back(pose);
+  }
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    pending_sightings_ = std::move(sightings);
+  }
+  queue_cv_.notify_one();
+}
+
+bool TransferPlannerNode::applySightings(std::map<std::string, std::vector<Eigen::Isometry3d>> sightings)
+{
+  bool moved = false;
+  for (const auto& [name, poses] : sightings)
+  {
+    const Eigen::Isometry3d& was = world_->objectPose(name);
+    const auto nearest = std::min_element(poses.begin(), poses.end(), [&](const auto& a, const auto& b) {
+      return (a.translation() - was.translation()).norm() < (b.translation() - was.translation()).norm();
+    });
+    if (!seen_.insert(name).second && nearest->isApprox(was, 1e-9))
+      continue;
+    world_->setObjectPose(name, *nearest);
+    moved = true;
+  }
+  return moved;
+}
+
+bool TransferPlannerNode::waitToSee(const std::string& object)
+{
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(object_wait_);
+  for (;;)
+  {
+    std::optional<std::map<std::string, std::vector<Eigen::Isometry3d>>> sightings;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      sightings.swap(pending_sightings_);
+    }
+    if (sightings && applySightings(std::move(*sightings)))
+      planner().restore();
+    if (seen_.count(object))
+      return true;
+    if (ros::WallTime::now() > deadline || cancel_active_ || !ros::ok())
+      return false;
+    ros::WallDuration(0.05).sleep();
+  }
+}
+
 void TransferPlannerNode::applyPending(const std::map<int, Eigen::Isometry3d>& bases,
                                        std::optional<std::uint64_t> graph_version,
                                        std::optional<std::vector<Obstacle>> obstacles)
@@ -235,16 +316,19 @@ void TransferPlannerNode::work()
     std::map<int, Eigen::Isometry3d> bases;
     std::optional<std::uint64_t> graph_version;
     std::optional<std::vector<Obstacle>> obstacles;
+    std::optional<std::map<std::string, std::vector<Eigen::Isometry3d>>> sightings;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
       queue_cv_.wait(lock, [this] {
-        return stopping_ || !queue_.empty() || pending_graph_version_ || pending_obstacles_ || pending_octree_;
+        return stopping_ || !queue_.empty() || pending_graph_version_ || pending_obstacles_ || pending_octree_ ||
+               pending_sightings_;
       });
       if (stopping_)
         return;
       bases.swap(pending_bases_);
       graph_version.swap(pending_graph_version_);
       obstacles.swap(pending_obstacles_);
+      sightings.swap(pending_sightings_);
       if (pending_octree_)
         octree_ = std::move(pending_octree_);
       pending_octree_.reset();
@@ -259,6 +343,8 @@ void TransferPlannerNode::work()
     try
     {
       applyPending(bases, graph_version, std::move(obstacles));
+      if (sightings && applySightings(std::move(*sightings)) && planner_)
+        planner_->restore();  // (the objects where they are now)
     }
     catch (const std::exception& e)
     {
@@ -324,6 +410,11 @@ void TransferPlannerNode::plan(GoalHandle gh)
     return reject(ssg_msgs::ResultCode::INVALID_INPUT, why);
   if (!startFromMsg(*world_, goal->start, goal->holder, goal->grasp, o.start, why))
     return reject(ssg_msgs::ResultCode::INVALID_INPUT, why);
+  if (objects_from_perception_ && goal->holder.empty() && world_->scene().object(goal->object) &&
+      !waitToSee(goal->object))
+    return reject(ssg_msgs::ResultCode::OBJECT_NOT_SEEN,
+                  "perception has not found '" + goal->object + "' within " + std::to_string(object_wait_) +
+                      " s (the planner takes the objects from detected_objects)");
   o.motion.canceled = [this] { return cancel_active_.load(); };
   o.progress = [&gh](const std::string& stage) { publishStage<ssg_msgs::PlanTransferFeedback>(gh, stage); };
   TaskPlan tp = planner().plan(goal->object, target, o);
@@ -359,6 +450,9 @@ void TransferPlannerNode::planSeveral(TasksHandle gh)
     tasks[i].object = t.object;
     if (!fromMsg(t.goal, tasks[i].goal, why))
       return reject(ssg_msgs::ResultCode::INVALID_INPUT, "tasks[" + std::to_string(i) + "].goal: " + why);
+    if (objects_from_perception_ && world_->scene().object(t.object) && !waitToSee(t.object))
+      return reject(ssg_msgs::ResultCode::OBJECT_NOT_SEEN, "tasks[" + std::to_string(i) + "]: perception has not found '" +
+                                                               t.object + "' within " + std::to_string(object_wait_) + " s");
   }
   ManipulationOptions o;
   if (!optionsFrom(*goal, o, why))

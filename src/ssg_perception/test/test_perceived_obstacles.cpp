@@ -1,0 +1,89 @@
+// What perception adds to the map: the detections that are none of the objects to be
+// manipulated, none of the map's bodies and nothing the robots hold, counted once seen in
+// three frames running, renewed when they move, gone when missed in five; and the
+// objects to be manipulated known by their shapes, posed as the scene's models are.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ssg_perception/perceived_obstacles.h"
+#include "ssg_perception/segmentation.h"
+
+namespace
+{
+ssg::Obstacle box(const std::string& id, double x, double y, double z, double sx = 0.1, double sy = 0.1,
+                  double sz = 0.1)
+{
+  return ssg::Obstacle{id, ssg::Shape{ssg::Shape::BOX, {sx, sy, sz}}, Eigen::Isometry3d(Eigen::Translation3d(x, y, z))};
+}
+}  // namespace
+
+TEST(PerceivedObstacles, CountedWhenSeenInThreeFramesGoneWhenMissedInFive)
+{
+  ssg_perception::PerceivedObstacles p;
+  const std::vector<ssg::Obstacle> none;
+  const auto b = box("object_3", 1.0, 0.2, 0.8);
+  EXPECT_FALSE(p.update({b}, none, none));
+  EXPECT_FALSE(p.update({b}, none, none));
+  EXPECT_TRUE(p.update({b}, none, none));  // the third frame running
+  ASSERT_EQ(p.obstacles().size(), 1u);
+  EXPECT_EQ(p.obstacles()[0].id, "object_3");
+  // the noise of each frame changes nothing; a move of 3 cm does
+  EXPECT_FALSE(p.update({box("object_3", 1.005, 0.2, 0.8, 0.105)}, none, none));
+  EXPECT_NEAR(p.obstacles()[0].center().x(), 1.0, 1e-12);
+  EXPECT_TRUE(p.update({box("object_3", 1.03, 0.2, 0.8)}, none, none));
+  EXPECT_NEAR(p.obstacles()[0].center().x(), 1.03, 1e-12);
+  // missed (an arm in the way) for four frames: still there; the fifth: gone
+  for (int k = 0; k < 4; ++k)
+    EXPECT_FALSE(p.update({}, none, none));
+  EXPECT_EQ(p.obstacles().size(), 1u);
+  EXPECT_TRUE(p.update({}, none, none));
+  EXPECT_TRUE(p.obstacles().empty());
+  // seen twice, then missed once: it starts again
+  p.update({b}, none, none);
+  p.update({b}, none, none);
+  p.update({}, none, none);
+  EXPECT_FALSE(p.update({b}, none, none));
+  EXPECT_TRUE(p.obstacles().empty());
+}
+
+TEST(PerceivedObstacles, TheMapsBodiesAndWhatTheRobotsTouchAreNone)
+{
+  ssg_perception::PerceivedObstacles p;
+  const std::vector<ssg::Obstacle> map{box("can1", 1.0, -0.2, 0.8)};
+  const std::vector<ssg::Obstacle> gripper{box("movo/left_ee_link", 0.5, 0.5, 0.9, 0.05, 0.05, 0.05)};
+  const std::vector<ssg::Obstacle> seen{box("object_0", 1.01, -0.2, 0.8),   // the map's can1
+                                        box("object_1", 0.55, 0.5, 0.9),    // in the left gripper
+                                        box("object_2", 0.8, 0.0, 0.8)};    // new
+  for (int k = 0; k < 3; ++k)
+    p.update(seen, map, gripper);
+  ASSERT_EQ(p.obstacles().size(), 1u);
+  EXPECT_EQ(p.obstacles()[0].id, "object_2");
+}
+
+TEST(PerceivedObstacles, APartOfAnObjectFoundBeforeIsThatObject)
+{
+  const ssg::Obstacle pringles{"pringles", ssg::Shape{ssg::Shape::CYLINDER, {0.035, 0.12}},
+                               Eigen::Isometry3d(Eigen::Translation3d(0.9, 0.5, 0.8))};
+  // half of it, an arm in front: a thinner box where it stood
+  EXPECT_TRUE(ssg_perception::partOfKnownObject(box("object_4", 0.91, 0.5, 0.78, 0.02, 0.07, 0.08), {pringles}));
+  EXPECT_FALSE(ssg_perception::partOfKnownObject(box("object_5", 0.73, 0.46, 0.82), {pringles}));
+}
+
+TEST(PerceivedObstacles, ModelsByShapeAndPosedAsTheScenesAre)
+{
+  const std::vector<ssg::Shape> models{ssg::Shape{ssg::Shape::CYLINDER, {0.035, 0.12}},
+                                       ssg::Shape{ssg::Shape::BOX, {0.06, 0.14, 0.20}}};
+  EXPECT_EQ(ssg_perception::matchingModel(ssg::Shape{ssg::Shape::CYLINDER, {0.034, 0.121}}, models), 0);
+  // a detection's x runs along its longer side
+  EXPECT_EQ(ssg_perception::matchingModel(ssg::Shape{ssg::Shape::BOX, {0.143, 0.063, 0.201}}, models), 1);
+  EXPECT_EQ(ssg_perception::matchingModel(ssg::Shape{ssg::Shape::BOX, {0.10, 0.10, 0.16}}, models), -1);
+  EXPECT_EQ(ssg_perception::matchingModel(ssg::Shape{ssg::Shape::CYLINDER, {0.035, 0.16}}, models), -1);
+  // the cereal seen with its long side along the world's x: the model (its x the short
+  // side) turned a quarter, so that its 14 cm side lies along the world's x too
+  const Eigen::Isometry3d seen(Eigen::Translation3d(0.3, 1.0, 0.84));
+  const Eigen::Isometry3d pose = ssg_perception::poseForModel(seen, models[1]);
+  EXPECT_TRUE(pose.translation().isApprox(seen.translation()));
+  EXPECT_NEAR(std::abs((pose.linear() * Eigen::Vector3d::UnitY()).x()), 1.0, 1e-9);
+  EXPECT_TRUE(ssg_perception::poseForModel(seen, models[0]).isApprox(seen));
+}
