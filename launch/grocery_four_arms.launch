@@ -7,6 +7,7 @@
   <arg name="disturbances" default="true"/>
   <arg name="remote_arm_planners" default="false"/>
   <arg name="contact_depth" default="0.001"/>
+  <arg name="perception" default="true" doc="the objects to move and the obstacles from the Kinects' clouds"/>
   <arg name="scene" default="$(dirname)/../config/scenes/grocery_four_arms.yaml"/>
   <include file="$(dirname)/scene.launch">
     <arg name="scene" value="$(arg scene)"/>
@@ -15,6 +16,8 @@
     <arg name="disturbances" value="$(arg disturbances)"/>
     <arg name="remote_arm_planners" value="$(arg remote_arm_planners)"/>
     <arg name="contact_depth" value="$(arg contact_depth)"/>
+    <arg name="perception" value="$(arg perception)"/>
+    <arg name="clouds" value="[/head_kinect/depth/points, /overhead_kinect/depth/points]"/>
   </include>
   <include if="$(arg remote_arm_planners)" file="$(dirname)/arm_planner.launch">
     <arg name="scene" value="$(arg scene)"/>

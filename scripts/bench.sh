@@ -36,4 +36,4 @@ rosrun ssg_sim bench_sim config/scenes/movo_two_tables.yaml config/scenes/movo_t
 echo
 echo "## Perception (segmentation; the MOVO head turned to the tables)"
 rosrun ssg_perception bench_perception config/scenes/movo_two_tables.yaml:0.3:0.5 \
-  config/scenes/movo_three_tables.yaml:1.2:0.5 | tee out/bench_perception.md
+  config/scenes/movo_three_tables.yaml:0.8:0.5 config/scenes/movo_three_tables.yaml:1.2:0.5 | tee out/bench_perception.md

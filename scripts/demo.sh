@@ -45,7 +45,7 @@ done
 has_node /rviz || { echo "[demo] RViz did not start (see $out/launch.log)" >&2; exit 1; }
 
 rosbag record -q -O "$out/run.bag" __name:=demo_bag /clock /tf /joint_states /graph /graph_markers /plan_markers \
-  /obstacles /execute_transfer/goal /execute_transfer/feedback /execute_transfer/result /plan_transfer/result \
+  /obstacles /detected_objects /perception_markers /execute_transfer/goal /execute_transfer/feedback /execute_transfer/result /plan_transfer/result \
   /ssg_sim/ground_truth /ssg_sim/arm_contacts /ssg_sim/world_markers > /dev/null 2>&1 &
 pids+=($!)
 sleep 1

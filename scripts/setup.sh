@@ -12,7 +12,7 @@ APT_PACKAGES=(
   libkdl-parser-dev liburdfdom-dev liburdf-dev liboctomap-dev libpcl-dev
   libpcl-conversions-dev libbullet-dev libtf2-ros-dev libactionlib-dev
   libnlopt-cxx-dev libyaml-cpp-dev libgtest-dev googletest ros-robot-state-publisher
-  libeigen3-dev xvfb
+  libeigen3-dev xvfb libnodeletlib-dev libnodeletlib-tools pluginlib-dev
   python3-std-msgs python3-geometry-msgs python3-shape-msgs python3-sensor-msgs
   python3-visualization-msgs python3-tf2-msgs python3-tf2-ros python3-actionlib-msgs
   python3-trajectory-msgs python3-rosgraph-msgs python3-matplotlib python3-actionlib

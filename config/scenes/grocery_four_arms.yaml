@@ -63,3 +63,14 @@ cameras:
     range: [0.4, 4.0]
     rate: 5
     noise: 0.002
+  # A Kinect on the ceiling over the shelf table and the fanucs, looking straight down (its
+  # optical z axis the world's -z): the MOVO's head looks the other way.
+  - name: overhead_kinect
+    parent: world
+    pose: {xyz: [-1.9, 0.1, 2.3], rpy: [3.141592653589793, 0, 0]}
+    width: 640
+    height: 480
+    fov: 1.0122
+    range: [0.4, 4.0]
+    rate: 5
+    noise: 0.002

@@ -8,8 +8,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(catkin REQUIRED COMPONENTS geometry_msgs roscpp sensor_msgs ssg_msgs ssg_planner ssg_sim tf2_ros
+find_package(catkin REQUIRED COMPONENTS geometry_msgs nodelet roscpp sensor_msgs ssg_msgs ssg_planner ssg_sim tf2_ros
   visualization_msgs)
+find_package(pluginlib REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common filters search kdtree sample_consensus segmentation)
 find_package(Eigen3 REQUIRED)
 find_package(octomap REQUIRED)
@@ -17,7 +18,7 @@ find_package(octomap REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ssg_perception_core
-  CATKIN_DEPENDS roscpp sensor_msgs ssg_msgs ssg_planner tf2_ros visualization_msgs
+  CATKIN_DEPENDS nodelet roscpp sensor_msgs ssg_msgs ssg_planner tf2_ros visualization_msgs
 )
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR} ${OCTOMAP_INCLUDE_DIRS})
@@ -34,16 +35,21 @@ target_link_libraries(ssg_perception_ros ssg_perception_core ${catkin_LIBRARIES}
 target_compile_options(ssg_perception_ros PRIVATE -Wno-unused-parameter)
 add_executable(perception_node src/nodes/perception_main.cpp)
 target_link_libraries(perception_node ssg_perception_ros)
+# and as a nodelet (nodelet_plugins.xml)
+add_library(ssg_perception_nodelet src/ros/perception_nodelet.cpp)
+target_include_directories(ssg_perception_nodelet PRIVATE ${pluginlib_INCLUDE_DIRS})
+target_link_libraries(ssg_perception_nodelet ssg_perception_ros ${catkin_LIBRARIES})
 
 # The benchmark, on the simulator's clouds.
 add_executable(bench_perception bench/bench_perception.cpp)
 target_link_libraries(bench_perception ssg_perception_core ${catkin_LIBRARIES})
 
-install(TARGETS ssg_perception_core ssg_perception_ros perception_node bench_perception
+install(TARGETS ssg_perception_core ssg_perception_ros ssg_perception_nodelet perception_node bench_perception
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   # Against the simulator's clouds and ground truth.
@@ -60,4 +66,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/perception.test)
   add_rostest(test/perception_planning.test)
   add_rostest(test/perception_pipeline.test)
+  add_rostest(test/perception_nodelet.test)
 endif()

@@ -19,7 +19,12 @@
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <depend>octomap</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <build_depend>ssg_sim</build_depend>  <!-- the benchmark and the tests take the simulator's clouds -->
   <test_depend>gtest</test_depend>
   <test_depend>rostest</test_depend>
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -48,6 +48,13 @@ TEST(ObstacleMap, WhatIsSeenIsOccupiedAndWhatRaysCrossIsFree)
   EXPECT_FALSE(cropped.occupiedAt({0.5, 0.0, 1.0}));
   ASSERT_NE(cropped.tree().search(0.5, 0.0, 1.0), nullptr);  // but the rays cleared within them
   EXPECT_FALSE(map.binary().empty());
+  // a shape holds an occupied voxel: one across the wall does, one in the free space not
+  const auto at = [](double x) {
+    return ssg::Obstacle{"", ssg::Shape{ssg::Shape::BOX, {0.05, 0.05, 0.05}},
+                         Eigen::Isometry3d(Eigen::Translation3d(x, 0.1, 1.1))};
+  };
+  EXPECT_TRUE(map.occupiedWithin(at(1.0)));
+  EXPECT_FALSE(map.occupiedWithin(at(0.6)));
 }
 
 TEST(ObstacleMap, AWallTakenAwayClears)

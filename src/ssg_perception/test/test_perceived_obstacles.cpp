@@ -27,12 +27,19 @@ TEST(PerceivedObstacles, CountedWhenSeenInThreeFramesGoneWhenMissedInFive)
   EXPECT_FALSE(p.update({b}, none, none));
   EXPECT_TRUE(p.update({b}, none, none));  // the third frame running
   ASSERT_EQ(p.obstacles().size(), 1u);
-  EXPECT_EQ(p.obstacles()[0].id, "object_3");
-  // the noise of each frame changes nothing; a move of 3 cm does
-  EXPECT_FALSE(p.update({box("object_3", 1.005, 0.2, 0.8, 0.105)}, none, none));
+  const std::string id = p.obstacles()[0].id;
+  EXPECT_EQ(id.rfind("obstacle_", 0), 0u) << id;
+  // the noise of each frame changes nothing, nor does a new tracker id; a move of 3 cm
+  // does once it holds for three frames running (not a glimpse, an arm half in front)
+  EXPECT_FALSE(p.update({box("object_9", 1.005, 0.2, 0.8, 0.105)}, none, none));
   EXPECT_NEAR(p.obstacles()[0].center().x(), 1.0, 1e-12);
+  EXPECT_FALSE(p.update({box("object_3", 1.03, 0.2, 0.8)}, none, none));
+  EXPECT_FALSE(p.update({box("object_3", 1.0, 0.2, 0.8)}, none, none));  // (back: the count starts again)
+  EXPECT_FALSE(p.update({box("object_3", 1.03, 0.2, 0.8)}, none, none));
+  EXPECT_FALSE(p.update({box("object_3", 1.03, 0.2, 0.8)}, none, none));
   EXPECT_TRUE(p.update({box("object_3", 1.03, 0.2, 0.8)}, none, none));
   EXPECT_NEAR(p.obstacles()[0].center().x(), 1.03, 1e-12);
+  EXPECT_EQ(p.obstacles()[0].id, id);
   // missed (an arm in the way) for four frames: still there; the fifth: gone
   for (int k = 0; k < 4; ++k)
     EXPECT_FALSE(p.update({}, none, none));
@@ -47,6 +54,29 @@ TEST(PerceivedObstacles, CountedWhenSeenInThreeFramesGoneWhenMissedInFive)
   EXPECT_TRUE(p.obstacles().empty());
 }
 
+TEST(PerceivedObstacles, OneTheOctreeStillHoldsIsHiddenNotGone)
+{
+  ssg_perception::PerceivedObstacles p;
+  const std::vector<ssg::Obstacle> none;
+  const auto b = box("object_0", 1.0, 0.2, 0.8);
+  for (int k = 0; k < 3; ++k)
+    p.update({b}, none, none);
+  ASSERT_EQ(p.obstacles().size(), 1u);
+  bool in_octree = true;
+  const auto still_there = [&](const ssg::Obstacle& o) {
+    EXPECT_NEAR(o.center().x(), 1.0, 1e-12);
+    return in_octree;
+  };
+  for (int k = 0; k < 20; ++k)  // hidden, the octree not cleared there
+    EXPECT_FALSE(p.update({}, none, none, still_there));
+  EXPECT_EQ(p.obstacles().size(), 1u);
+  in_octree = false;  // the rays went through where it stood
+  for (int k = 0; k < 4; ++k)
+    EXPECT_FALSE(p.update({}, none, none, still_there));
+  EXPECT_TRUE(p.update({}, none, none, still_there));
+  EXPECT_TRUE(p.obstacles().empty());
+}
+
 TEST(PerceivedObstacles, TheMapsBodiesAndWhatTheRobotsTouchAreNone)
 {
   ssg_perception::PerceivedObstacles p;
@@ -58,7 +88,7 @@ TEST(PerceivedObstacles, TheMapsBodiesAndWhatTheRobotsTouchAreNone)
   for (int k = 0; k < 3; ++k)
     p.update(seen, map, gripper);
   ASSERT_EQ(p.obstacles().size(), 1u);
-  EXPECT_EQ(p.obstacles()[0].id, "object_2");
+  EXPECT_NEAR(p.obstacles()[0].center().x(), 0.8, 1e-12);
 }
 
 TEST(PerceivedObstacles, APartOfAnObjectFoundBeforeIsThatObject)

@@ -137,6 +137,39 @@ TEST(Segmentation, TheOwnArmIsNotAnObject)
   EXPECT_GT(without.after_self, with.after_self);
 }
 
+TEST(Segmentation, WhatStandsOnNoSupportIsALooseBox)
+{
+  // A crate on the floor beside table2, lower than its top, in the camera's view and the
+  // arms' reach: no object (it stands on no table), one of the loose clusters, about its
+  // size; the pringles is still found.
+  const ssg::World& w = world("movo_two_tables");
+  ssg_sim::SimWorld sim(w);
+  ssg::BodySpec b;
+  b.name = "crate";
+  b.shape = ssg::Shape{ssg::Shape::BOX, {0.15, 0.15, 0.7}};  // (its top too small to be a support)
+  b.pose = Eigen::Isometry3d(Eigen::Translation3d(0.9, 0.75, 0.35));
+  sim.addObstacle(b);
+  ssg_perception::SegmentOptions o;
+  o.workspace = ssg_perception::armsWorkspace(w);
+  const auto seg = ssg_perception::segment(headCloud(sim, 0.3, 0.5), selfShapes(sim), o);
+  expectFound(w, sim, seg, {"pringles"});
+  const ssg_perception::DetectedObject* crate = nullptr;
+  for (const auto& l : seg.loose)
+    if ((l.pose.translation().head<2>() - Eigen::Vector2d(0.9, 0.75)).norm() < 0.1)
+      crate = &l;
+  ASSERT_NE(crate, nullptr) << seg.loose.size() << " loose clusters, none at the crate";
+  EXPECT_EQ(crate->shape.type, ssg::Shape::BOX);
+  // the faces the camera sees: its box within the crate's, its top at the crate's
+  for (int k = 0; k < 2; ++k)
+  {
+    EXPECT_GT(crate->shape.dimensions[k], 0.05) << "side " << k;
+    EXPECT_LT(crate->shape.dimensions[k], 0.17) << "side " << k;
+  }
+  EXPECT_NEAR(crate->pose.translation().z() + crate->shape.dimensions[2] / 2, 0.70, 0.01);
+  for (const auto& d : seg.objects)
+    EXPECT_GT((d.pose.translation().head<2>() - Eigen::Vector2d(0.9, 0.75)).norm(), 0.2);
+}
+
 TEST(Segmentation, OutlinesOfACircleAndARectangle)
 {
   std::vector<Eigen::Vector2d> circle, rect;

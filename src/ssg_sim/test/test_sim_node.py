@@ -85,14 +85,18 @@ class TestSimNode(unittest.TestCase):
         self.assertEqual(cloud.row_step, 12 * 640)
         pts = [p for p in point_cloud2.read_points(cloud, field_names=("x", "y", "z"), skip_nans=True)]
         self.assertGreater(len(pts), 1000)
-        # the far half of table2 (its top at 0.74 m), 1 to 1.6 m ahead in the optical frame
-        # (z forward, y down): below the camera (y > 0), within the range
+        # the head tilted 0.5 rad down at table2 (the scene's): its top fills most of the
+        # view, below the centre (y > 0 in the optical frame, z forward, y down), within the range
         self.assertTrue(all(0.4 <= z <= 4.0 + 0.01 for _, _, z in pts))
-        self.assertGreater(sum(1 for _, y, _ in pts if y > 0) / len(pts), 0.95)
+        self.assertGreater(sum(1 for _, y, _ in pts if y > 0) / len(pts), 0.6)
         buf = tf2_ros.Buffer()
         tf2_ros.TransformListener(buf)
         t = buf.lookup_transform("world", "head_kinect_optical", rospy.Time(0), rospy.Duration(10.0))
         self.assertAlmostEqual(t.transform.translation.z, 1.26, delta=0.05)
+        # its optical axis (z) in the world: 0.5 rad below the horizontal
+        q = t.transform.rotation
+        axis_z = 1.0 - 2.0 * (q.x * q.x + q.y * q.y)  # (the world z of the rotated unit z)
+        self.assertAlmostEqual(axis_z, -math.sin(0.5), delta=0.03)
 
     def test_ground_truth_has_the_object_on_its_table(self):
         gt = wait_message("/ssg_sim/ground_truth", BodyStates)

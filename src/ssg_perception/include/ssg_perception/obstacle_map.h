@@ -63,6 +63,8 @@ public:
   std::vector<Eigen::Vector3d> occupied() const;
   /// Whether the voxel at @p p is occupied (false when unknown or free).
   bool occupiedAt(const Eigen::Vector3d& p) const;
+  /// Whether an occupied voxel lies within @p shape (its centre within a voxel of it).
+  bool occupiedWithin(const ssg::Obstacle& shape) const;
   /// The tree in OctoMap's binary format (octomap::OcTree::writeBinaryData).
   std::string binary() const;
   const ObstacleMapOptions& options() const { return options_; }

@@ -5,6 +5,7 @@
 /// a robot holds or touches, kept steady so that the D-SSG's weights (Def. 4.2.5) change
 /// when something comes or goes, not with each frame's noise. No ROS.
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -17,10 +18,11 @@ struct PerceivedObstacleOptions
 {
   double body_margin = 0.02;   ///< a detection whose centre is this near a map body is that body [m]
   double robot_margin = 0.10;  ///< one whose centre is this near a robot link is held or being taken [m]
+  double match_margin = 0.05;  ///< a detection whose centre is this near an obstacle's shape is that one [m]
   int frames_to_appear = 3;    ///< seen in this many frames running before it counts
-  int frames_to_vanish = 5;    ///< missed in this many frames running before it goes
+  int frames_to_vanish = 5;    ///< missed (and not still in the octree) this many frames running: it goes
   double move_tolerance = 0.02;  ///< a counted obstacle's pose is renewed when it moves farther [m]
-  double size_tolerance = 0.01;  ///< or when a dimension changes by more [m]
+  double size_tolerance = 0.01;  ///< or when a side changes by more, in frames_to_appear frames running [m]
 };
 
 /// Whether @p detection (one that matches no object to be manipulated) is one of them
@@ -29,29 +31,37 @@ struct PerceivedObstacleOptions
 /// at those poses).
 bool partOfKnownObject(const ssg::Obstacle& detection, const std::vector<ssg::Obstacle>& known, double margin = 0.03);
 
+/// Whether a point of @p cloud lies within @p margin of one of @p shapes (a cluster that
+/// touches a robot's links, or what a gripper holds: no obstacle of its own).
+bool touches(const std::vector<Eigen::Vector3f>& cloud, const std::vector<ssg::Obstacle>& shapes, double margin);
+
 class PerceivedObstacles
 {
 public:
   explicit PerceivedObstacles(PerceivedObstacleOptions options = {}) : options_(options) {}
 
-  /// Takes one frame's detections that match no object to be manipulated (with their
-  /// tracker ids), the map's bodies and the robots' links at the frame's time.
-  /// @return whether obstacles() changed.
+  /// Takes one frame's detections that match no object to be manipulated, the map's
+  /// bodies and the robots' links at the frame's time. A detection is the obstacle its
+  /// centre is near (match_margin), whatever its tracker id; an obstacle it misses stays
+  /// while @p still_there says so (the octree still holds it: an arm in front of it
+  /// hides it, it has not gone). @return whether obstacles() changed.
   bool update(const std::vector<ssg::Obstacle>& detections, const std::vector<ssg::Obstacle>& map_bodies,
-              const std::vector<ssg::Obstacle>& robot_links);
-  /// The obstacles that count, by id.
+              const std::vector<ssg::Obstacle>& robot_links,
+              const std::function<bool(const ssg::Obstacle&)>& still_there = nullptr);
+  /// The obstacles that count, ids "obstacle_<n>", each its own for as long as it stays.
   std::vector<ssg::Obstacle> obstacles() const;
 
 private:
   struct Track
   {
     ssg::Obstacle shown;  ///< what obstacles() gives once it counts
-    int seen = 0, missed = 0;
+    int seen = 0, missed = 0, changed = 0;
     bool counts = false;
   };
   bool differs(const ssg::Obstacle& a, const ssg::Obstacle& b) const;
 
   PerceivedObstacleOptions options_;
-  std::map<std::string, Track> tracks_;
+  std::map<int, Track> tracks_;
+  int next_ = 0;
 };
 }  // namespace ssg_perception

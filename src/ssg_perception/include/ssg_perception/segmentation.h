@@ -65,6 +65,10 @@ struct Segmentation
 {
   std::vector<Support> supports;
   std::vector<DetectedObject> objects;
+  /// What stands on no support (a box on the floor, something held up), in Euclidean
+  /// clusters of min_cluster_points or more, each as its axis-aligned box (BOX, support
+  /// -1): obstacles, with the supports' own sides among them.
+  std::vector<DetectedObject> loose;
   /// Every point (after the voxel grid) that is not an object's: the supports', what
   /// stands above none, the clusters too small to be objects. The obstacles.
   std::vector<Eigen::Vector3f> rest;

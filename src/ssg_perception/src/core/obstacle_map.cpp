@@ -139,6 +139,21 @@ bool ObstacleMap::occupiedAt(const Eigen::Vector3d& p) const
   return n && tree_->isNodeOccupied(n);
 }
 
+bool ObstacleMap::occupiedWithin(const ssg::Obstacle& shape) const
+{
+  const double r = tree_->getResolution(), reach = shape.shape.boundingRadius() + r;
+  const Eigen::Vector3d c = shape.center();
+  for (double x = c.x() - reach; x <= c.x() + reach; x += r)
+    for (double y = c.y() - reach; y <= c.y() + reach; y += r)
+      for (double z = c.z() - reach; z <= c.z() + reach; z += r)
+      {
+        const Eigen::Vector3d p(x, y, z);
+        if (shape.distance(p) <= r && occupiedAt(p))
+          return true;
+      }
+  return false;
+}
+
 std::string ObstacleMap::binary() const
 {
   std::ostringstream s;

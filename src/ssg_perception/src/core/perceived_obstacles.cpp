@@ -24,6 +24,21 @@ bool partOfKnownObject(const ssg::Obstacle& detection, const std::vector<ssg::Ob
   return false;
 }
 
+bool touches(const std::vector<Eigen::Vector3f>& cloud, const std::vector<ssg::Obstacle>& shapes, double margin)
+{
+  for (const auto& s : shapes)
+  {
+    const double reach = s.shape.boundingRadius() + margin;
+    for (const auto& p : cloud)
+    {
+      const Eigen::Vector3d q = p.cast<double>();
+      if ((q - s.center()).norm() <= reach && s.distance(q) <= margin)
+        return true;
+    }
+  }
+  return false;
+}
+
 bool PerceivedObstacles::differs(const ssg::Obstacle& a, const ssg::Obstacle& b) const
 {
   if (a.shape.type != b.shape.type || a.shape.dimensions.size() != b.shape.dimensions.size())
@@ -36,38 +51,55 @@ bool PerceivedObstacles::differs(const ssg::Obstacle& a, const ssg::Obstacle& b)
 
 bool PerceivedObstacles::update(const std::vector<ssg::Obstacle>& detections,
                                 const std::vector<ssg::Obstacle>& map_bodies,
-                                const std::vector<ssg::Obstacle>& robot_links)
+                                const std::vector<ssg::Obstacle>& robot_links,
+                                const std::function<bool(const ssg::Obstacle&)>& still_there)
 {
   bool changed = false;
-  std::set<std::string> present;
+  std::set<int> matched;
   for (const auto& d : detections)
   {
     if (near(d.center(), map_bodies, options_.body_margin) || near(d.center(), robot_links, options_.robot_margin))
       continue;
-    present.insert(d.id);
-    Track& t = tracks_[d.id];
+    // the obstacle it is: the nearest whose shape its centre is near, not yet matched
+    int id = -1;
+    double best = options_.match_margin;
+    for (const auto& [k, t] : tracks_)
+    {
+      const double gap = t.shown.distance(d.center());
+      if (!matched.count(k) && gap <= best)
+        best = gap, id = k;
+    }
+    if (id < 0)
+      id = next_++;
+    matched.insert(id);
+    Track& t = tracks_[id];
     t.missed = 0;
     ++t.seen;
     if (!t.counts)
     {
       t.shown = d;
+      t.shown.id = "obstacle_" + std::to_string(id);
       if (t.seen >= options_.frames_to_appear)
         t.counts = changed = true;
     }
-    else if (differs(t.shown, d))
+    else if (!differs(t.shown, d))
+      t.changed = 0;
+    else if (++t.changed >= options_.frames_to_appear)  // (moved or grown for frames running, not a glimpse)
     {
-      t.shown = d;
+      t.shown = ssg::Obstacle{t.shown.id, d.shape, d.pose};
+      t.changed = 0;
       changed = true;
     }
   }
   for (auto it = tracks_.begin(); it != tracks_.end();)
   {
     Track& t = it->second;
-    if (present.count(it->first) == 0)
+    if (!matched.count(it->first))
     {
       t.seen = 0;
-      // (one not yet counted goes at once: it has to be seen frames running)
-      if (!t.counts || ++t.missed >= options_.frames_to_vanish)
+      // (one not yet counted goes at once: it has to be seen frames running; one the
+      // octree still holds is hidden, not gone)
+      if (!t.counts || (!(still_there && still_there(t.shown)) && ++t.missed >= options_.frames_to_vanish))
       {
         changed = changed || t.counts;
         it = tracks_.erase(it);

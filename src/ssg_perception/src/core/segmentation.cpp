@@ -243,7 +243,7 @@ Segmentation segment(const std::vector<Eigen::Vector3f>& points, const std::vect
   auto t3 = Clock::now();
   out.t_planes = ms(t2, t3);
   // ---- what stands on them, in clusters ----------------------------------------------------
-  Cloud::Ptr above(new Cloud);
+  Cloud::Ptr above(new Cloud), unsupported(new Cloud);
   std::vector<int> on;
   for (const auto& p : *left)
   {
@@ -257,22 +257,44 @@ Segmentation segment(const std::vector<Eigen::Vector3f>& points, const std::vect
         found = static_cast<int>(k);
     }
     if (found < 0)
+    {
       out.rest.emplace_back(p.x, p.y, p.z);
+      unsupported->push_back(p);
+    }
     else
       above->push_back(p);
   }
-  std::vector<pcl::PointIndices> clusters;
-  if (!above->empty())
-  {
+  const auto euclidean = [&](const Cloud::Ptr& cloud, int min_size) {
+    std::vector<pcl::PointIndices> found;
+    if (cloud->empty())
+      return found;
     pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-    tree->setInputCloud(above);
+    tree->setInputCloud(cloud);
     pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
     ec.setClusterTolerance(o.cluster_tolerance);
-    ec.setMinClusterSize(1);
+    ec.setMinClusterSize(min_size);
     ec.setMaxClusterSize(1000000);
     ec.setSearchMethod(tree);
-    ec.setInputCloud(above);
-    ec.extract(clusters);
+    ec.setInputCloud(cloud);
+    ec.extract(found);
+    return found;
+  };
+  std::vector<pcl::PointIndices> clusters = euclidean(above, 1);
+  for (const auto& c : euclidean(unsupported, o.min_cluster_points))
+  {
+    DetectedObject d;
+    Eigen::AlignedBox3d b;
+    for (int i : c.indices)
+    {
+      const auto& q = (*unsupported)[i];
+      b.extend(Eigen::Vector3d(q.x, q.y, q.z));
+      d.cloud.emplace_back(q.x, q.y, q.z);
+    }
+    const Eigen::Vector3d size = b.sizes().cwiseMax(Eigen::Vector3d::Constant(o.voxel));
+    d.shape = ssg::Shape{ssg::Shape::BOX, {size.x(), size.y(), size.z()}};
+    d.pose = Eigen::Translation3d(b.center());
+    d.points = static_cast<int>(c.indices.size());
+    out.loose.push_back(std::move(d));
   }
   // One thing seen in two pieces (a band of it hidden by something in front) is one:
   // clusters whose xy extents overlap by half the smaller's are merged.

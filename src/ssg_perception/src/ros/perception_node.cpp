@@ -142,8 +142,8 @@ void PerceptionNode::publishObstacles(const ros::Time& stamp)
     msg.obstacles.push_back(ssg::toMsg(b));
   // (one that two cameras see, once)
   std::vector<ssg::Obstacle> sent;
-  for (const auto& v : views_)
-    for (auto o : v.perceived.obstacles())
+  for (std::size_t k = 0; k < views_.size(); ++k)
+    for (auto o : views_[k].perceived.obstacles())
     {
       bool again = false;
       for (const auto& e : sent)
@@ -151,7 +151,7 @@ void PerceptionNode::publishObstacles(const ros::Time& stamp)
       if (again)
         continue;
       sent.push_back(o);
-      o.id = "seen_" + o.id;
+      o.id = "seen_" + (views_.size() > 1 ? "c" + std::to_string(k) + "/" : std::string()) + o.id;
       msg.obstacles.push_back(ssg::toMsg(o));
     }
   obstacles_pub_.publish(msg);
@@ -219,7 +219,10 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg, std:
       ROS_WARN_THROTTLE(10.0, "perception: %d robot links not on tf; their points are not filtered out", missing);
     // ---- segment, track, map --------------------------------------------------------------
     const Segmentation seg = segment(pts, self, seg_);
-    std::vector<std::string> ids = v.tracker.update(seg.objects);
+    // (the objects and what stands on no support, tracked together: their ids differ)
+    std::vector<DetectedObject> tracked = seg.objects;
+    tracked.insert(tracked.end(), seg.loose.begin(), seg.loose.end());
+    std::vector<std::string> ids = v.tracker.update(tracked);
     if (views_.size() > 1)
       for (auto& id : ids)
         id = "c" + std::to_string(view) + "/" + id;
@@ -260,25 +263,41 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg, std:
         catch (const tf2::TransformException&)
         {
         }
+    // the obstacles: the rest of what stands on the supports and what stands on none, less
+    // what touches a robot or lies in the ball round a tip (held, or being taken: a can
+    // held over a table would stand on it from its top down)
+    const auto handled = [&](const DetectedObject& d) {
+      return touches(d.cloud, self, 0.05) || touches(d.cloud, held_out, 0.0);
+    };
     for (std::size_t k = 0; k < seg.objects.size(); ++k)
     {
       const ssg::Obstacle o{ids[k], seg.objects[k].shape, seg.objects[k].pose};
-      if (v.models[k].empty() && !partOfKnownObject(o, held_out, 0.03))
-        others.push_back(o);
-      else if (v.models[k].empty())
+      if (!v.models[k].empty())
+        continue;
+      if (partOfKnownObject(o, held_out, 0.03))
         held_out.push_back(o);
+      else if (!handled(seg.objects[k]))
+        others.push_back(o);
+    }
+    for (std::size_t k = 0; k < seg.loose.size(); ++k)
+    {
+      const ssg::Obstacle o{ids[seg.objects.size() + k], seg.loose[k].shape, seg.loose[k].pose};
+      if (!partOfKnownObject(o, held_out, 0.03) && !handled(seg.loose[k]))
+        others.push_back(o);
     }
     for (const auto& s : seg.supports)
       v.support_heights.push_back(s.height);
     v.stamp = last_stamp_ = msg->header.stamp;
     publishObjects(msg->header.stamp, false, "");
-    if (obstacles_pub_ && v.perceived.update(others, map_bodies_, self))
-      publishObstacles(msg->header.stamp);
+
     // the octree: all but the objects to be manipulated and what the grippers hold; a box
     // that falls in stands on the table as an object would, and is one
     const MapPoints mp = mapPoints(seg, held_out, supports_in_octree_, map_->tree().getResolution(),
                                    seg_.cluster_tolerance);
     map_->insert(mp.marked, T.translation().cast<double>(), mp.clearing);
+    if (obstacles_pub_ && v.perceived.update(others, map_bodies_, self,
+                                             [this](const ssg::Obstacle& o) { return map_->occupiedWithin(o); }))
+      publishObstacles(msg->header.stamp);
     publishMap(msg->header.stamp, false);
     // markers: the objects, and the occupied voxels as one cube list
     std::vector<ssg::Obstacle> shown;
