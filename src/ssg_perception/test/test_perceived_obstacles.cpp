@@ -100,6 +100,58 @@ TEST(PerceivedObstacles, APartOfAnObjectFoundBeforeIsThatObject)
   EXPECT_FALSE(ssg_perception::partOfKnownObject(box("object_5", 0.73, 0.46, 0.82), {pringles}));
 }
 
+namespace
+{
+/// A detection: @p shape at @p x, y, z, its points a 1 cm grid on its box round it.
+ssg_perception::DetectedObject detected(const ssg::Shape& shape, double x, double y, double z)
+{
+  ssg_perception::DetectedObject d;
+  d.shape = shape;
+  d.pose = Eigen::Translation3d(x, y, z);
+  const double r = shape.type == ssg::Shape::BOX ? shape.dimensions[0] / 2 : shape.dimensions[0];
+  for (double dx = -r; dx <= r + 1e-9; dx += 0.01)
+    for (double dy = -r; dy <= r + 1e-9; dy += 0.01)
+      d.cloud.emplace_back(static_cast<float>(x + dx), static_cast<float>(y + dy), static_cast<float>(z));
+  return d;
+}
+}  // namespace
+
+TEST(PerceivedObstacles, AFrameSortedIntoTheObjectsToMoveAndTheObstacles)
+{
+  ssg::BodySpec pringles;
+  pringles.name = "pringles";
+  pringles.shape = ssg::Shape{ssg::Shape::CYLINDER, {0.035, 0.12}};
+  const ssg::Shape box10{ssg::Shape::BOX, {0.1, 0.1, 0.1}};
+  ssg_perception::Segmentation seg;
+  seg.objects = {detected(ssg::Shape{ssg::Shape::CYLINDER, {0.034, 0.121}}, 0.9, 0.5, 0.8),  // the pringles
+                 detected(box10, 0.7, 0.0, 0.79),                                          // an obstacle
+                 detected(box10, 0.4, -0.5, 0.9)};                                         // in a gripper
+  seg.loose = {detected(box10, 0.2, 0.8, 0.3),   // on the floor
+               detected(box10, 0.0, 0.0, 1.06)};  // against a link (4 cm below it)
+  const std::vector<std::string> ids{"object_0", "object_1", "object_2", "object_3", "object_4"};
+  const std::vector<ssg::Obstacle> self{box("movo/torso", 0.0, 0.0, 1.2, 0.2, 0.2, 0.2)};
+  const std::vector<ssg::Obstacle> tips{
+      ssg::Obstacle{"", ssg::Shape{ssg::Shape::SPHERE, {0.15}}, Eigen::Isometry3d(Eigen::Translation3d(0.4, -0.45, 0.95))}};
+  std::map<std::string, ssg::Obstacle> last_found;
+  auto f = ssg_perception::sortFrame(seg, ids, {pringles}, last_found, self, tips);
+  ASSERT_EQ(f.models, (std::vector<std::string>{"pringles", "", ""}));
+  EXPECT_EQ(f.objects[0].shape.dimensions, pringles.shape.dimensions);  // as its model has it
+  ASSERT_EQ(last_found.count("pringles"), 1u);
+  ASSERT_EQ(f.obstacles.size(), 2u);
+  EXPECT_EQ(f.obstacles[0].id, "object_1");
+  EXPECT_EQ(f.obstacles[1].id, "object_3");
+  // the octree leaves out the pringles, the ball round the tip and the box in it
+  EXPECT_EQ(f.held_out.size(), 3u);
+  // the next frame, an arm half in front of the pringles: a thinner box where it stood is it
+  seg.objects = {detected(ssg::Shape{ssg::Shape::BOX, {0.07, 0.02, 0.12}}, 0.91, 0.5, 0.8)};
+  seg.loose.clear();
+  f = ssg_perception::sortFrame(seg, {"object_5"}, {pringles}, last_found, self, tips);
+  EXPECT_EQ(f.models, (std::vector<std::string>{""}));
+  EXPECT_TRUE(f.obstacles.empty());
+  EXPECT_EQ(f.held_out.size(), 3u);  // (the pringles where last found, the tip, the part)
+  EXPECT_THROW(ssg_perception::sortFrame(seg, {}, {pringles}, last_found, self, tips), std::invalid_argument);
+}
+
 TEST(PerceivedObstacles, ModelsByShapeAndPosedAsTheScenesAre)
 {
   const std::vector<ssg::Shape> models{ssg::Shape{ssg::Shape::CYLINDER, {0.035, 0.12}},

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "ssg_core/geometry.h"
+#include "ssg_core/scene.h"
+#include "ssg_perception/segmentation.h"
 
 namespace ssg_perception
 {
@@ -34,6 +36,29 @@ bool partOfKnownObject(const ssg::Obstacle& detection, const std::vector<ssg::Ob
 /// Whether a point of @p cloud lies within @p margin of one of @p shapes (a cluster that
 /// touches a robot's links, or what a gripper holds: no obstacle of its own).
 bool touches(const std::vector<Eigen::Vector3f>& cloud, const std::vector<ssg::Obstacle>& shapes, double margin);
+
+/// One frame's detections sorted (thesis chapter 4: the objects to move and the
+/// obstacles, as the camera sees them).
+struct SortedFrame
+{
+  std::vector<ssg::Obstacle> objects;  ///< every detection on a support; one of a scene object's shape as that model, posed so
+  std::vector<std::string> models;     ///< per object: the scene object it is, or ""
+  std::vector<ssg::Obstacle> obstacles;  ///< the obstacles seen (for PerceivedObstacles)
+  std::vector<ssg::Obstacle> held_out;   ///< what the octree leaves out (mapPoints): the objects, what the grippers hold
+};
+
+/// Sorts @p seg's detections (@p ids: the tracker's, of its objects then its loose
+/// clusters). A detection of a scene object's shape (matchingModel) is that object,
+/// posed as its model (poseForModel), and is where it was last found from then on
+/// (@p last_found, updated). One of no scene object's shape where one was found before is
+/// that object seen in part (partOfKnownObject). The obstacles are the other detections
+/// and the loose clusters, less what touches @p self (within 5 cm of a link) or lies in
+/// one of @p tips (the balls round the arms' tips: what a gripper holds; a can held over
+/// a table would stand on it from its top down).
+SortedFrame sortFrame(const Segmentation& seg, const std::vector<std::string>& ids,
+                      const std::vector<ssg::BodySpec>& scene_objects,
+                      std::map<std::string, ssg::Obstacle>& last_found, const std::vector<ssg::Obstacle>& self,
+                      const std::vector<ssg::Obstacle>& tips);
 
 class PerceivedObstacles
 {

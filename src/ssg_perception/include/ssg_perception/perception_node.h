@@ -63,7 +63,6 @@ private:
     std::vector<ssg::Obstacle> objects;  // the latest good cloud's, ids prefixed when there are several views
     std::vector<std::string> models;     // per object: the scene object it is, or ""
     std::vector<double> support_heights;
-    ros::Time stamp;
   };
 
   void onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg, std::size_t view);
@@ -80,7 +79,6 @@ private:
   SegmentOptions seg_;
   std::unique_ptr<ObstacleMap> map_;
   std::deque<View> views_;          // (a deque: the subscribers' callbacks hold their view's index)
-  std::vector<ssg::Shape> models_;  // the scene's objects' shapes: the objects to be manipulated
   bool supports_in_octree_ = false;
   double tip_clearance_ = 0.15;
   std::vector<ssg::Obstacle> map_bodies_;  // the scene's bodies

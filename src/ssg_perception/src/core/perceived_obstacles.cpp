@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 namespace ssg_perception
 {
@@ -37,6 +38,54 @@ bool touches(const std::vector<Eigen::Vector3f>& cloud, const std::vector<ssg::O
     }
   }
   return false;
+}
+
+SortedFrame sortFrame(const Segmentation& seg, const std::vector<std::string>& ids,
+                      const std::vector<ssg::BodySpec>& scene_objects,
+                      std::map<std::string, ssg::Obstacle>& last_found, const std::vector<ssg::Obstacle>& self,
+                      const std::vector<ssg::Obstacle>& tips)
+{
+  if (ids.size() != seg.objects.size() + seg.loose.size())
+    throw std::invalid_argument("sortFrame: " + std::to_string(ids.size()) + " ids for " +
+                                std::to_string(seg.objects.size() + seg.loose.size()) + " detections");
+  std::vector<ssg::Shape> models;
+  for (const auto& o : scene_objects)
+    models.push_back(o.shape);
+  SortedFrame out;
+  for (std::size_t k = 0; k < seg.objects.size(); ++k)
+  {
+    const DetectedObject& d = seg.objects[k];
+    const int m = matchingModel(d.shape, models);
+    ssg::Obstacle o{ids[k], d.shape, d.pose};
+    if (m >= 0)
+    {
+      o = ssg::Obstacle{ids[k], scene_objects[m].shape, poseForModel(d.pose, scene_objects[m].shape)};
+      last_found[scene_objects[m].name] = o;
+    }
+    out.objects.push_back(o);
+    out.models.push_back(m >= 0 ? scene_objects[m].name : "");
+  }
+  for (const auto& [name, o] : last_found)
+    out.held_out.push_back(o);
+  out.held_out.insert(out.held_out.end(), tips.begin(), tips.end());
+  const auto handled = [&](const DetectedObject& d) { return touches(d.cloud, self, 0.05) || touches(d.cloud, tips, 0.0); };
+  for (std::size_t k = 0; k < seg.objects.size(); ++k)
+  {
+    if (!out.models[k].empty())
+      continue;
+    const ssg::Obstacle o{ids[k], seg.objects[k].shape, seg.objects[k].pose};
+    if (partOfKnownObject(o, out.held_out, 0.03))
+      out.held_out.push_back(o);
+    else if (!handled(seg.objects[k]))
+      out.obstacles.push_back(o);
+  }
+  for (std::size_t k = 0; k < seg.loose.size(); ++k)
+  {
+    const ssg::Obstacle o{ids[seg.objects.size() + k], seg.loose[k].shape, seg.loose[k].pose};
+    if (!partOfKnownObject(o, out.held_out, 0.03) && !handled(seg.loose[k]))
+      out.obstacles.push_back(o);
+  }
+  return out;
 }
 
 bool PerceivedObstacles::differs(const ssg::Obstacle& a, const ssg::Obstacle& b) const

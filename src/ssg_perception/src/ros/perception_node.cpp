@@ -42,8 +42,6 @@ PerceptionNode::PerceptionNode(ros::NodeHandle nh, ros::NodeHandle pnh)
     mo.bounds = box;
   }
   map_ = std::make_unique<ObstacleMap>(mo);
-  for (const auto& o : world_.scene().objects)
-    models_.push_back(o.shape);
   pnh_.param("supports_in_octree", supports_in_octree_, false);
   tip_clearance_ = positive(pnh_, "tip_clearance", 0.15);
   bool publish_obstacles = true;
@@ -226,76 +224,33 @@ void PerceptionNode::onCloud(const sensor_msgs::PointCloud2::ConstPtr& msg, std:
     if (views_.size() > 1)
       for (auto& id : ids)
         id = "c" + std::to_string(view) + "/" + id;
-    // the objects to be manipulated: the detections that match a scene object's shape,
-    // and those of a shape that does not where one was found before (in part, an arm in
-    // the way); everything else seen on a support is an obstacle
-    const auto& objects = world_.scene().objects;
-    std::vector<ssg::Obstacle> others;
-    v.objects.clear();
-    v.models.clear();
-    v.support_heights.clear();
-    for (std::size_t k = 0; k < seg.objects.size(); ++k)
-    {
-      const DetectedObject& d = seg.objects[k];
-      const int m = matchingModel(d.shape, models_);
-      ssg::Obstacle o{ids[k], d.shape, d.pose};
-      if (m >= 0)
-      {
-        o = ssg::Obstacle{ids[k], objects[m].shape, poseForModel(d.pose, objects[m].shape)};
-        last_found_[objects[m].name] = o;
-      }
-      v.objects.push_back(o);
-      v.models.push_back(m >= 0 ? objects[m].name : "");
-    }
-    std::vector<ssg::Obstacle> held_out;  // the objects to be manipulated, for the octree
-    for (const auto& [name, o] : last_found_)
-      held_out.push_back(o);
-    // and what a gripper may hold: a ball round each arm's tip (the octree there stays as
-    // it was; the self filter has the links only)
+    // the balls round the arms' tips (what a gripper may hold: the self filter has the
+    // links only), then the detections sorted: the objects to move, the obstacles
+    std::vector<ssg::Obstacle> tips;
     for (const auto& r : world_.scene().robots)
       for (const auto& a : r.arms)
         try
         {
           const auto t = tf_.lookupTransform(frame_, r.name + "/" + a.tip, msg->header.stamp, ros::Duration(0.05));
-          held_out.push_back(
-              ssg::Obstacle{"", ssg::Shape{ssg::Shape::SPHERE, {tip_clearance_}}, ssg::fromMsg(t.transform)});
+          tips.push_back(ssg::Obstacle{"", ssg::Shape{ssg::Shape::SPHERE, {tip_clearance_}}, ssg::fromMsg(t.transform)});
         }
         catch (const tf2::TransformException&)
         {
         }
-    // the obstacles: the rest of what stands on the supports and what stands on none, less
-    // what touches a robot or lies in the ball round a tip (held, or being taken: a can
-    // held over a table would stand on it from its top down)
-    const auto handled = [&](const DetectedObject& d) {
-      return touches(d.cloud, self, 0.05) || touches(d.cloud, held_out, 0.0);
-    };
-    for (std::size_t k = 0; k < seg.objects.size(); ++k)
-    {
-      const ssg::Obstacle o{ids[k], seg.objects[k].shape, seg.objects[k].pose};
-      if (!v.models[k].empty())
-        continue;
-      if (partOfKnownObject(o, held_out, 0.03))
-        held_out.push_back(o);
-      else if (!handled(seg.objects[k]))
-        others.push_back(o);
-    }
-    for (std::size_t k = 0; k < seg.loose.size(); ++k)
-    {
-      const ssg::Obstacle o{ids[seg.objects.size() + k], seg.loose[k].shape, seg.loose[k].pose};
-      if (!partOfKnownObject(o, held_out, 0.03) && !handled(seg.loose[k]))
-        others.push_back(o);
-    }
+    const SortedFrame sorted = sortFrame(seg, ids, world_.scene().objects, last_found_, self, tips);
+    v.objects = sorted.objects;
+    v.models = sorted.models;
+    v.support_heights.clear();
     for (const auto& s : seg.supports)
       v.support_heights.push_back(s.height);
-    v.stamp = last_stamp_ = msg->header.stamp;
+    last_stamp_ = msg->header.stamp;
     publishObjects(msg->header.stamp, false, "");
-
     // the octree: all but the objects to be manipulated and what the grippers hold; a box
     // that falls in stands on the table as an object would, and is one
-    const MapPoints mp = mapPoints(seg, held_out, supports_in_octree_, map_->tree().getResolution(),
+    const MapPoints mp = mapPoints(seg, sorted.held_out, supports_in_octree_, map_->tree().getResolution(),
                                    seg_.cluster_tolerance);
     map_->insert(mp.marked, T.translation().cast<double>(), mp.clearing);
-    if (obstacles_pub_ && v.perceived.update(others, map_bodies_, self,
+    if (obstacles_pub_ && v.perceived.update(sorted.obstacles, map_bodies_, self,
                                              [this](const ssg::Obstacle& o) { return map_->occupiedWithin(o); }))
       publishObstacles(msg->header.stamp);
     publishMap(msg->header.stamp, false);
