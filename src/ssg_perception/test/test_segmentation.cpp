@@ -118,6 +118,12 @@ TEST(Segmentation, ThePringlesTheCerealAndTheClutterOnTheThreeTables)
   // hide most of it behind another, its fit is wrong: see the note of the issue.)
   const auto b = ssg_perception::segment(headCloud(sim, 1.2, 0.5), selfShapes(sim));
   expectFound(w, sim, b, {"cereal", "box3", "can3"});
+  // The head turned to table2, cropped to the arms' reach as the node crops: the pringles
+  // and the can beside it (box1 lies beyond the arms' reach; can1 at its edge, cut).
+  ssg_perception::SegmentOptions o;
+  o.workspace = ssg_perception::armsWorkspace(w);
+  const auto a = ssg_perception::segment(headCloud(sim, 0.45, 0.5), selfShapes(sim), o);
+  expectFound(w, sim, a, {"pringles", "can2"});
 }
 
 TEST(Segmentation, TheOwnArmIsNotAnObject)
