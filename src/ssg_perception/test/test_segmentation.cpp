@@ -40,6 +40,18 @@ std::vector<Eigen::Vector3f> headCloud(ssg_sim::SimWorld& sim, double pan, doubl
   return out;
 }
 
+/// The cloud of the scene's camera @p k (at the robots' poses of @p sim) in the world frame.
+std::vector<Eigen::Vector3f> cameraCloud(ssg_sim::SimWorld& sim, std::size_t k)
+{
+  sim.step(1);
+  ssg_sim::DepthCamera cam(sim, sim.world().scene().cameras.at(k), 3);
+  const ssg_sim::DepthCloud& c = cam.capture();
+  std::vector<Eigen::Vector3f> out;
+  for (std::size_t i = 0; i < c.xyz.size() / 3; ++i)
+    out.push_back((c.optical_in_world.cast<float>() * Eigen::Vector3f(c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2])));
+  return out;
+}
+
 /// Every robot's links at the simulator's poses.
 std::vector<ssg::Obstacle> selfShapes(const ssg_sim::SimWorld& sim)
 {
@@ -124,6 +136,18 @@ TEST(Segmentation, ThePringlesTheCerealAndTheClutterOnTheThreeTables)
   o.workspace = ssg_perception::armsWorkspace(w);
   const auto a = ssg_perception::segment(headCloud(sim, 0.45, 0.5), selfShapes(sim), o);
   expectFound(w, sim, a, {"pringles", "can2"});
+}
+
+TEST(Segmentation, TheGroceriesOnTheShelfTable)
+{
+  // The grocery scene's overhead Kinect over the shelf table and the fanucs: the soup can
+  // and the tea box standing beside it, cropped to the arms' reach as the node crops.
+  const ssg::World& w = world("grocery_four_arms");
+  ssg_sim::SimWorld sim(w);
+  ssg_perception::SegmentOptions o;
+  o.workspace = ssg_perception::armsWorkspace(w);
+  const auto seg = ssg_perception::segment(cameraCloud(sim, 1), selfShapes(sim), o);
+  expectFound(w, sim, seg, {"soup_can", "tea_box"});
 }
 
 TEST(Segmentation, TheOwnArmIsNotAnObject)
