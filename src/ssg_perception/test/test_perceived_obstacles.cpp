@@ -29,16 +29,20 @@ TEST(PerceivedObstacles, CountedWhenSeenInThreeFramesGoneWhenMissedInFive)
   ASSERT_EQ(p.obstacles().size(), 1u);
   const std::string id = p.obstacles()[0].id;
   EXPECT_EQ(id.rfind("obstacle_", 0), 0u) << id;
-  // the noise of each frame changes nothing, nor does a new tracker id; a move of 3 cm
-  // does once it holds for three frames running (not a glimpse, an arm half in front)
+  // the noise of each frame changes nothing, nor does a new tracker id, nor a frame that
+  // shows less of it (an arm in front); one that shows 3 cm more does once that holds for
+  // three frames running (not a glimpse), and it is then all that was seen of it
   EXPECT_FALSE(p.update({box("object_9", 1.005, 0.2, 0.8, 0.105)}, none, none));
   EXPECT_NEAR(p.obstacles()[0].center().x(), 1.0, 1e-12);
+  EXPECT_FALSE(p.update({box("object_3", 1.0, 0.2, 0.8, 0.04)}, none, none));
   EXPECT_FALSE(p.update({box("object_3", 1.03, 0.2, 0.8)}, none, none));
   EXPECT_FALSE(p.update({box("object_3", 1.0, 0.2, 0.8)}, none, none));  // (back: the count starts again)
   EXPECT_FALSE(p.update({box("object_3", 1.03, 0.2, 0.8)}, none, none));
   EXPECT_FALSE(p.update({box("object_3", 1.03, 0.2, 0.8)}, none, none));
   EXPECT_TRUE(p.update({box("object_3", 1.03, 0.2, 0.8)}, none, none));
-  EXPECT_NEAR(p.obstacles()[0].center().x(), 1.03, 1e-12);
+  EXPECT_NEAR(p.obstacles()[0].center().x(), 1.015, 1e-9);
+  EXPECT_NEAR(p.obstacles()[0].shape.dimensions[0], 0.13, 1e-9);
+  EXPECT_NEAR(p.obstacles()[0].shape.dimensions[1], 0.1, 1e-9);
   EXPECT_EQ(p.obstacles()[0].id, id);
   // missed (an arm in the way) for four frames: still there; the fifth: gone
   for (int k = 0; k < 4; ++k)

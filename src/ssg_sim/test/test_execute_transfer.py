@@ -8,6 +8,9 @@ is held without a break until it is put down.
 With ~disturb_base (a robot's name) and ~disturb_offset ([dx, dy] m), that robot's base
 is driven by that much (the simulator's disturb service) as the first transfer leg
 starts; the graph must change, the monitor replan, and the object still reach its goal.
+With ~disturb_obstacle ([x, y, z, size x, size y, size z] m), a box is added there (a
+static body the scene file knows nothing of) as the first leg starts: perception must
+see it, the graph change, the monitor replan, and the arms still touch nothing.
 
 Parameters: ~scene (path), ~task (name; empty: the first), ~tolerance (0.02 m),
 ~timeout (wall s)."""
@@ -22,7 +25,8 @@ import rostest
 import tf2_ros
 import yaml
 from geometry_msgs.msg import Pose
-from ssg_msgs.msg import BodyStates, Contacts, ExecuteTransferAction, ExecuteTransferGoal, ResultCode
+from shape_msgs.msg import SolidPrimitive
+from ssg_msgs.msg import BodyStates, Contacts, ExecuteTransferAction, ExecuteTransferGoal, Obstacle, ResultCode
 from ssg_msgs.srv import Disturb, DisturbRequest
 
 
@@ -45,6 +49,7 @@ class TestExecuteTransfer(unittest.TestCase):
         timeout = rospy.get_param("~timeout", 240.0)
         disturb_base = rospy.get_param("~disturb_base", "")
         offset = rospy.get_param("~disturb_offset", [0.0, 0.0])
+        obstacle = rospy.get_param("~disturb_obstacle", [])
 
         lock = threading.Lock()
         holders, contacts, last = [], [], {}
@@ -69,7 +74,7 @@ class TestExecuteTransfer(unittest.TestCase):
         rospy.Subscriber("/ssg_sim/arm_contacts", Contacts, on_contacts)
 
         disturbed = []
-        if disturb_base:
+        if disturb_base or obstacle:
             rospy.wait_for_service("/ssg_sim/disturb", timeout=30.0)
             disturb = rospy.ServiceProxy("/ssg_sim/disturb", Disturb)
             buf = tf2_ros.Buffer()
@@ -85,6 +90,13 @@ class TestExecuteTransfer(unittest.TestCase):
                 pose.position.z = t.transform.translation.z
                 pose.orientation = t.transform.rotation
                 res = disturb(DisturbRequest(action=DisturbRequest.MOVE_BASE, target=disturb_base, pose=pose))
+                disturbed.append((fb.state, res.ok, res.message))
+            if obstacle and not disturbed and fb.state.startswith("leg ") and fb.plan == 0:
+                body = Obstacle(id="new_post", shape=SolidPrimitive(type=SolidPrimitive.BOX,
+                                                                      dimensions=list(obstacle[3:6])))
+                body.pose.position.x, body.pose.position.y, body.pose.position.z = obstacle[0:3]
+                body.pose.orientation.w = 1.0
+                res = disturb(DisturbRequest(action=DisturbRequest.ADD_OBSTACLE, body=body))
                 disturbed.append((fb.state, res.ok, res.message))
 
         client.send_goal(ExecuteTransferGoal(object=obj, goal=goal, seed=1), feedback_cb=on_feedback)
@@ -106,8 +118,8 @@ class TestExecuteTransfer(unittest.TestCase):
             self.assertEqual(holders[0], "")
             self.assertEqual(holders[-1], "")
             self.assertNotIn("", holders[1:-1], "dropped between handoffs: %s" % holders)
-        if disturb_base:
-            self.assertEqual(len(disturbed), 1, "the base was not moved")
+        if disturb_base or obstacle:
+            self.assertEqual(len(disturbed), 1, "the base was not moved, or the box not added")
             self.assertTrue(disturbed[0][1], disturbed[0][2])
             self.assertGreaterEqual(res.replans, 1, res.message)
             self.assertIn("the D-SSG changed", res.message)

@@ -23,8 +23,7 @@ struct PerceivedObstacleOptions
   double match_margin = 0.05;  ///< a detection whose centre is this near an obstacle's shape is that one [m]
   int frames_to_appear = 3;    ///< seen in this many frames running before it counts
   int frames_to_vanish = 5;    ///< missed (and not still in the octree) this many frames running: it goes
-  double move_tolerance = 0.02;  ///< a counted obstacle's pose is renewed when it moves farther [m]
-  double size_tolerance = 0.01;  ///< or when a side changes by more, in frames_to_appear frames running [m]
+  double size_tolerance = 0.01;  ///< a counted obstacle grows when frames_to_appear frames running show more of it than this [m]
 };
 
 /// Whether @p detection (one that matches no object to be manipulated) is one of them
@@ -73,7 +72,8 @@ public:
   bool update(const std::vector<ssg::Obstacle>& detections, const std::vector<ssg::Obstacle>& map_bodies,
               const std::vector<ssg::Obstacle>& robot_links,
               const std::function<bool(const ssg::Obstacle&)>& still_there = nullptr);
-  /// The obstacles that count, ids "obstacle_<n>", each its own for as long as it stays.
+  /// The obstacles that count, ids "obstacle_<n>", each its own for as long as it stays:
+  /// all that was seen of it (a box round its views once one showed more than the first).
   std::vector<ssg::Obstacle> obstacles() const;
 
 private:
@@ -83,7 +83,6 @@ private:
     int seen = 0, missed = 0, changed = 0;
     bool counts = false;
   };
-  bool differs(const ssg::Obstacle& a, const ssg::Obstacle& b) const;
 
   PerceivedObstacleOptions options_;
   std::map<int, Track> tracks_;

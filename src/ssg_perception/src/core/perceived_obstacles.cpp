@@ -88,15 +88,46 @@ SortedFrame sortFrame(const Segmentation& seg, const std::vector<std::string>& i
   return out;
 }
 
-bool PerceivedObstacles::differs(const ssg::Obstacle& a, const ssg::Obstacle& b) const
+namespace
 {
-  if (a.shape.type != b.shape.type || a.shape.dimensions.size() != b.shape.dimensions.size())
-    return true;
-  for (std::size_t k = 0; k < a.shape.dimensions.size(); ++k)
-    if (std::abs(a.shape.dimensions[k] - b.shape.dimensions[k]) > options_.size_tolerance)
-      return true;
-  return (a.center() - b.center()).norm() > options_.move_tolerance;
+/// The axis-aligned box round @p o (a box's corners, a cylinder's end discs, a sphere).
+Eigen::AlignedBox3d aabb(const ssg::Obstacle& o)
+{
+  Eigen::AlignedBox3d b;
+  const auto& d = o.shape.dimensions;
+  if (o.shape.type == ssg::Shape::BOX && d.size() == 3)
+  {
+    for (int i = 0; i < 8; ++i)
+      b.extend(o.pose * Eigen::Vector3d((i & 1 ? 0.5 : -0.5) * d[0], (i & 2 ? 0.5 : -0.5) * d[1],
+                                        (i & 4 ? 0.5 : -0.5) * d[2]));
+  }
+  else if (o.shape.type == ssg::Shape::CYLINDER && d.size() == 2)
+  {
+    const Eigen::Vector3d axis = o.pose.linear().col(2);
+    const Eigen::Vector3d r = d[0] * (Eigen::Vector3d::Ones() - axis.cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+    for (double e : {-0.5 * d[1], 0.5 * d[1]})
+    {
+      b.extend(o.center() + e * axis - r);
+      b.extend(o.center() + e * axis + r);
+    }
+  }
+  else
+  {
+    const double r = o.shape.boundingRadius();
+    b.extend(o.center() - Eigen::Vector3d::Constant(r));
+    b.extend(o.center() + Eigen::Vector3d::Constant(r));
+  }
+  return b;
 }
+
+/// @p box as a BOX obstacle named @p id.
+ssg::Obstacle boxOf(const std::string& id, const Eigen::AlignedBox3d& box)
+{
+  const Eigen::Vector3d s = box.sizes();
+  return ssg::Obstacle{id, ssg::Shape{ssg::Shape::BOX, {s.x(), s.y(), s.z()}},
+                       Eigen::Isometry3d(Eigen::Translation3d(box.center()))};
+}
+}  // namespace
 
 bool PerceivedObstacles::update(const std::vector<ssg::Obstacle>& detections,
                                 const std::vector<ssg::Obstacle>& map_bodies,
@@ -131,13 +162,22 @@ bool PerceivedObstacles::update(const std::vector<ssg::Obstacle>& detections,
       if (t.seen >= options_.frames_to_appear)
         t.counts = changed = true;
     }
-    else if (!differs(t.shown, d))
-      t.changed = 0;
-    else if (++t.changed >= options_.frames_to_appear)  // (moved or grown for frames running, not a glimpse)
+    else
     {
-      t.shown = ssg::Obstacle{t.shown.id, d.shape, d.pose};
-      t.changed = 0;
-      changed = true;
+      // Seen whole or in part (an arm in front of it): what it is, is all that was seen of
+      // it. It grows when a frame shows more of it, for frames running (not a glimpse),
+      // and never shrinks: a part hidden has not gone.
+      const Eigen::AlignedBox3d was = aabb(t.shown), now = aabb(d);
+      const Eigen::Vector3d margin = Eigen::Vector3d::Constant(options_.size_tolerance);
+      const bool more = !Eigen::AlignedBox3d(was.min() - margin, was.max() + margin).contains(now);
+      if (!more)
+        t.changed = 0;
+      else if (++t.changed >= options_.frames_to_appear)
+      {
+        t.shown = boxOf(t.shown.id, was.merged(now));
+        t.changed = 0;
+        changed = true;
+      }
     }
   }
   for (auto it = tracks_.begin(); it != tracks_.end();)
