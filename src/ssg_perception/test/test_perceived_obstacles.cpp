@@ -1,6 +1,6 @@
 // What perception adds to the map: the detections that are none of the objects to be
 // manipulated, none of the map's bodies and nothing the robots hold, counted once seen in
-// three frames running, renewed when they move, gone when missed in five; and the
+// three frames, grown when they show more, gone when missed in five; and the
 // objects to be manipulated known by their shapes, posed as the scene's models are.
 #include <gtest/gtest.h>
 
@@ -50,12 +50,20 @@ TEST(PerceivedObstacles, CountedWhenSeenInThreeFramesGoneWhenMissedInFive)
   EXPECT_EQ(p.obstacles().size(), 1u);
   EXPECT_TRUE(p.update({}, none, none));
   EXPECT_TRUE(p.obstacles().empty());
-  // seen twice, then missed once: it starts again
+  // seen twice, missed once (an arm in front), seen again: it counts
   p.update({b}, none, none);
   p.update({b}, none, none);
-  p.update({}, none, none);
-  EXPECT_FALSE(p.update({b}, none, none));
-  EXPECT_TRUE(p.obstacles().empty());
+  EXPECT_FALSE(p.update({}, none, none));
+  EXPECT_TRUE(p.update({b}, none, none));
+  EXPECT_EQ(p.obstacles().size(), 1u);
+  // a glimpse, then nothing there for five frames: forgotten, never counted
+  ssg_perception::PerceivedObstacles q;
+  q.update({box("object_7", 0.5, 0.5, 0.8)}, none, none);
+  for (int k = 0; k < 5; ++k)
+    EXPECT_FALSE(q.update({}, none, none));
+  EXPECT_FALSE(q.update({box("object_7", 0.5, 0.5, 0.8)}, none, none));
+  EXPECT_FALSE(q.update({box("object_7", 0.5, 0.5, 0.8)}, none, none));
+  EXPECT_TRUE(q.obstacles().empty());
 }
 
 TEST(PerceivedObstacles, OneTheOctreeStillHoldsIsHiddenNotGone)

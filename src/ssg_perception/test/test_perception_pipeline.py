@@ -125,7 +125,7 @@ class TestPerceptionPipeline(unittest.TestCase):
         added = rospy.Time.now()
 
         # within a second in the octree, within two in the graph (perception counts an
-        # obstacle seen in three frames running, at the camera's 5 Hz)
+        # obstacle seen in three frames, at the camera's 5 Hz)
         self.assertTrue(wait_until(lambda: len(voxels_in_box(added, table_edge) or ()) > 5, 1.0),
                         "the octree does not show the box within 1 s")
         rospy.loginfo("octree: %d voxels in the box %.2f s (sim) after it was added",

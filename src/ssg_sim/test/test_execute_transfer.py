@@ -9,7 +9,7 @@ With ~disturb_base (a robot's name) and ~disturb_offset ([dx, dy] m), that robot
 is driven by that much (the simulator's disturb service) as the first transfer leg
 starts; the graph must change, the monitor replan, and the object still reach its goal.
 With ~disturb_obstacle ([x, y, z, size x, size y, size z] m), a box is added there (a
-static body the scene file knows nothing of) as the first leg starts: perception must
+static body the scene file knows nothing of) as the first plan is made: perception must
 see it, the graph change, the monitor replan, and the arms still touch nothing.
 
 Parameters: ~scene (path), ~task (name; empty: the first), ~tolerance (0.02 m),
@@ -91,7 +91,7 @@ class TestExecuteTransfer(unittest.TestCase):
                 pose.orientation = t.transform.rotation
                 res = disturb(DisturbRequest(action=DisturbRequest.MOVE_BASE, target=disturb_base, pose=pose))
                 disturbed.append((fb.state, res.ok, res.message))
-            if obstacle and not disturbed and fb.state.startswith("leg ") and fb.plan == 0:
+            if obstacle and not disturbed and fb.plan == 0:  # (at once: before the arm is in front of it)
                 body = Obstacle(id="new_post", shape=SolidPrimitive(type=SolidPrimitive.BOX,
                                                                       dimensions=list(obstacle[3:6])))
                 body.pose.position.x, body.pose.position.y, body.pose.position.z = obstacle[0:3]
@@ -99,7 +99,10 @@ class TestExecuteTransfer(unittest.TestCase):
                 res = disturb(DisturbRequest(action=DisturbRequest.ADD_OBSTACLE, body=body))
                 disturbed.append((fb.state, res.ok, res.message))
 
-        client.send_goal(ExecuteTransferGoal(object=obj, goal=goal, seed=1), feedback_cb=on_feedback)
+        # (a box put down is grown once or twice as the arm uncovers more of it, each a
+        # change of the graph and so a replan: five allowed)
+        client.send_goal(ExecuteTransferGoal(object=obj, goal=goal, seed=1, max_replans=5 if obstacle else 0),
+                         feedback_cb=on_feedback)
         deadline = time.time() + timeout
         while not client.wait_for_result(rospy.Duration(0.5)):
             self.assertLess(time.time(), deadline, "no result within %.0f s" % timeout)

@@ -21,7 +21,7 @@ struct PerceivedObstacleOptions
   double body_margin = 0.02;   ///< a detection whose centre is this near a map body is that body [m]
   double robot_margin = 0.10;  ///< one whose centre is this near a robot link is held or being taken [m]
   double match_margin = 0.05;  ///< a detection whose centre is this near an obstacle's shape is that one [m]
-  int frames_to_appear = 3;    ///< seen in this many frames running before it counts
+  int frames_to_appear = 3;    ///< seen in this many frames before it counts (not running: while it stays)
   int frames_to_vanish = 5;    ///< missed (and not still in the octree) this many frames running: it goes
   double size_tolerance = 0.01;  ///< a counted obstacle grows when frames_to_appear frames running show more of it than this [m]
 };

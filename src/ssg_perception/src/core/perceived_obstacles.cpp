@@ -185,10 +185,9 @@ bool PerceivedObstacles::update(const std::vector<ssg::Obstacle>& detections,
     Track& t = it->second;
     if (!matched.count(it->first))
     {
-      t.seen = 0;
-      // (one not yet counted goes at once: it has to be seen frames running; one the
-      // octree still holds is hidden, not gone)
-      if (!t.counts || (!(still_there && still_there(t.shown)) && ++t.missed >= options_.frames_to_vanish))
+      // (one the octree still holds is hidden, not gone: an arm passing in front of a box
+      // just put down hides it before it has been seen often enough to count)
+      if (!(still_there && still_there(t.shown)) && ++t.missed >= options_.frames_to_vanish)
       {
         changed = changed || t.counts;
         it = tracks_.erase(it);
