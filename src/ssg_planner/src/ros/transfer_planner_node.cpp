@@ -4,6 +4,7 @@
 #include <ssg_msgs/ResultCode.h>
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <stdexcept>
 
@@ -15,6 +16,14 @@ namespace ssg
 {
 namespace
 {
+/// @p s as "<s> s", to a tenth.
+std::string seconds(double s)
+{
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f s", s);
+  return buf;
+}
+
 template <typename Feedback, typename Handle>
 void publishStage(Handle& gh, const std::string& stage)
 {
@@ -413,8 +422,8 @@ void TransferPlannerNode::plan(GoalHandle gh)
   if (objects_from_perception_ && goal->holder.empty() && world_->scene().object(goal->object) &&
       !waitToSee(goal->object))
     return reject(ssg_msgs::ResultCode::OBJECT_NOT_SEEN,
-                  "perception has not found '" + goal->object + "' within " + std::to_string(object_wait_) +
-                      " s (the planner takes the objects from detected_objects)");
+                  "perception has not found '" + goal->object + "' within " + seconds(object_wait_) +
+                      " (the planner takes the objects from detected_objects)");
   o.motion.canceled = [this] { return cancel_active_.load(); };
   o.progress = [&gh](const std::string& stage) { publishStage<ssg_msgs::PlanTransferFeedback>(gh, stage); };
   TaskPlan tp = planner().plan(goal->object, target, o);
@@ -452,7 +461,7 @@ void TransferPlannerNode::planSeveral(TasksHandle gh)
       return reject(ssg_msgs::ResultCode::INVALID_INPUT, "tasks[" + std::to_string(i) + "].goal: " + why);
     if (objects_from_perception_ && world_->scene().object(t.object) && !waitToSee(t.object))
       return reject(ssg_msgs::ResultCode::OBJECT_NOT_SEEN, "tasks[" + std::to_string(i) + "]: perception has not found '" +
-                                                               t.object + "' within " + std::to_string(object_wait_) + " s");
+                                                               t.object + "' within " + seconds(object_wait_));
   }
   ManipulationOptions o;
   if (!optionsFrom(*goal, o, why))
