@@ -7,7 +7,7 @@
   <arg name="disturbances" default="true"/>
   <arg name="remote_arm_planners" default="false"/>
   <arg name="contact_depth" default="0.001"/>
-  <arg name="perception" default="true" doc="the object to move and the obstacles from the head Kinect's cloud"/>
+  <arg name="perception" default="true" doc="the objects to move and the obstacles from the Kinects' clouds"/>
   <arg name="scene" default="$(dirname)/../config/scenes/movo_three_tables.yaml"/>
   <include file="$(dirname)/scene.launch">
     <arg name="scene" value="$(arg scene)"/>
