@@ -63,9 +63,7 @@ int main(int argc, char** argv)
       sim.step(1);
       ssg_sim::DepthCamera cam(sim, world.scene().cameras.at(0), 1);
       const auto& c = cam.capture();
-      std::vector<Eigen::Vector3f> pts;
-      for (std::size_t i = 0; i < c.xyz.size() / 3; ++i)
-        pts.push_back(c.optical_in_world.cast<float>() * Eigen::Vector3f(c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2]));
+      const std::vector<Eigen::Vector3f> pts = c.worldPoints();
       const auto self = ssg_perception::robotShapes(
           world, [&](const std::string& frame) { return std::optional<Eigen::Isometry3d>(sim.linkPose(frame)); });
       std::vector<double> f, vx, pl, cl, fi, tot, oct, all;

@@ -26,30 +26,20 @@ const ssg::World& world(const std::string& name)
   return it->second;
 }
 
-/// The head's camera cloud in the world frame, its head at @p pan and @p tilt.
-std::vector<Eigen::Vector3f> headCloud(ssg_sim::SimWorld& sim, double pan, double tilt)
-{
-  sim.resetJoint(sim.jointIndex("movo/pan_joint"), pan);
-  sim.resetJoint(sim.jointIndex("movo/tilt_joint"), tilt);
-  sim.step(1);
-  ssg_sim::DepthCamera cam(sim, sim.world().scene().cameras.at(0), 3);
-  const ssg_sim::DepthCloud& c = cam.capture();
-  std::vector<Eigen::Vector3f> out;
-  for (std::size_t i = 0; i < c.xyz.size() / 3; ++i)
-    out.push_back((c.optical_in_world.cast<float>() * Eigen::Vector3f(c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2])));
-  return out;
-}
-
 /// The cloud of the scene's camera @p k (at the robots' poses of @p sim) in the world frame.
 std::vector<Eigen::Vector3f> cameraCloud(ssg_sim::SimWorld& sim, std::size_t k)
 {
   sim.step(1);
   ssg_sim::DepthCamera cam(sim, sim.world().scene().cameras.at(k), 3);
-  const ssg_sim::DepthCloud& c = cam.capture();
-  std::vector<Eigen::Vector3f> out;
-  for (std::size_t i = 0; i < c.xyz.size() / 3; ++i)
-    out.push_back((c.optical_in_world.cast<float>() * Eigen::Vector3f(c.xyz[3 * i], c.xyz[3 * i + 1], c.xyz[3 * i + 2])));
-  return out;
+  return cam.capture().worldPoints();
+}
+
+/// The head's camera cloud in the world frame, its head at @p pan and @p tilt.
+std::vector<Eigen::Vector3f> headCloud(ssg_sim::SimWorld& sim, double pan, double tilt)
+{
+  sim.resetJoint(sim.jointIndex("movo/pan_joint"), pan);
+  sim.resetJoint(sim.jointIndex("movo/tilt_joint"), tilt);
+  return cameraCloud(sim, 0);
 }
 
 /// Every robot's links at the simulator's poses.

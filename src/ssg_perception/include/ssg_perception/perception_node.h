@@ -4,7 +4,7 @@
 /// float32) in the world frame by tf, the robots' own points removed by their links'
 /// shapes where tf has them, segmented (ssg_perception::segment), the objects' ids kept
 /// from frame to frame, and all but the objects to be manipulated (the detections that
-/// match a scene object's shape, matchesModel) put into the obstacle map.
+/// match a scene object's shape, matchingModel) put into the obstacle map.
 ///
 /// Parameters (private): ~scene (required: the robots, the world frame, and the arms'
 /// reach spheres, whose box the cloud is cropped to), ~robots_dir, ~voxel (0.01),

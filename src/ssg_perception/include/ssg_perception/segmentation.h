@@ -49,12 +49,9 @@ struct DetectedObject
   std::vector<Eigen::Vector3f> cloud;        ///< its points (after the voxel grid)
 };
 
-/// Whether @p d is one of @p models (the objects to be manipulated, known by their
-/// shapes): the same class, every dimension within @p tolerance (a box's sides in either
-/// order).
-bool matchesModel(const DetectedObject& d, const std::vector<ssg::Shape>& models, double tolerance = 0.015);
-/// The index of the first of @p models that @p shape (a detection's) matches as
-/// matchesModel has it, -1 if none.
+/// The index of the first of @p models (the objects to be manipulated, known by their
+/// shapes) that @p shape (a detection's) is: the same class, every dimension within
+/// @p tolerance (a box's sides in either order); -1 if none.
 int matchingModel(const ssg::Shape& shape, const std::vector<ssg::Shape>& models, double tolerance = 0.015);
 /// The pose of @p model (a scene object's shape, its sides in the scene's order) that a
 /// detection of it at @p detected (x along its longer side) shows: turned a quarter
@@ -107,6 +104,13 @@ OutlineFit fitOutline(const std::vector<Eigen::Vector2d>& xy);
 
 namespace ssg_perception
 {
+/// Whether @p p lies within @p margin of @p shape (its bounding ball first: the self
+/// filter's and the obstacles' test of a point against a link or a gripper's ball).
+inline bool withinOf(const ssg::Obstacle& shape, const Eigen::Vector3d& p, double margin)
+{
+  return (p - shape.center()).norm() <= shape.shape.boundingRadius() + margin && shape.distance(p) <= margin;
+}
+
 /// A robot's links as shapes in the world, for the self filter: each link's collision
 /// primitives at the pose @p link_pose gives it (by URDF link name; links it has no pose
 /// for are left out).

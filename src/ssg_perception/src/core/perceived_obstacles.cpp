@@ -8,10 +8,10 @@ namespace ssg_perception
 {
 namespace
 {
-bool near(const Eigen::Vector3d& p, const std::vector<ssg::Obstacle>& shapes, double margin)
+bool nearAny(const Eigen::Vector3d& p, const std::vector<ssg::Obstacle>& shapes, double margin)
 {
   for (const auto& s : shapes)
-    if (s.distance(p) <= margin)
+    if (withinOf(s, p, margin))
       return true;
   return false;
 }
@@ -27,16 +27,9 @@ bool partOfKnownObject(const ssg::Obstacle& detection, const std::vector<ssg::Ob
 
 bool touches(const std::vector<Eigen::Vector3f>& cloud, const std::vector<ssg::Obstacle>& shapes, double margin)
 {
-  for (const auto& s : shapes)
-  {
-    const double reach = s.shape.boundingRadius() + margin;
-    for (const auto& p : cloud)
-    {
-      const Eigen::Vector3d q = p.cast<double>();
-      if ((q - s.center()).norm() <= reach && s.distance(q) <= margin)
-        return true;
-    }
-  }
+  for (const auto& p : cloud)
+    if (nearAny(p.cast<double>(), shapes, margin))
+      return true;
   return false;
 }
 
@@ -138,7 +131,7 @@ bool PerceivedObstacles::update(const std::vector<ssg::Obstacle>& detections,
   std::set<int> matched;
   for (const auto& d : detections)
   {
-    if (near(d.center(), map_bodies, options_.body_margin) || near(d.center(), robot_links, options_.robot_margin))
+    if (nearAny(d.center(), map_bodies, options_.body_margin) || nearAny(d.center(), robot_links, options_.robot_margin))
       continue;
     // the obstacle it is: the nearest whose shape its centre is near, not yet matched
     int id = -1;

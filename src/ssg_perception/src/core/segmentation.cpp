@@ -167,7 +167,7 @@ Segmentation segment(const std::vector<Eigen::Vector3f>& points, const std::vect
     for (std::size_t k = 0; k < self.size() && near_self.contains(q); ++k)
     {
       const auto& s = self[k];
-      if ((q - s.center()).norm() <= s.shape.boundingRadius() + o.self_padding && s.distance(q) <= o.self_padding)
+      if (withinOf(s, q, o.self_padding))
       {
         mine = true;
         break;
@@ -480,11 +480,6 @@ int matchingModel(const ssg::Shape& shape, const std::vector<ssg::Shape>& models
       return static_cast<int>(i);
   }
   return -1;
-}
-
-bool matchesModel(const DetectedObject& d, const std::vector<ssg::Shape>& models, double tolerance)
-{
-  return matchingModel(d.shape, models, tolerance) >= 0;
 }
 
 Eigen::Isometry3d poseForModel(const Eigen::Isometry3d& detected, const ssg::Shape& model)

@@ -16,6 +16,12 @@ namespace ssg_perception
 {
 namespace
 {
+/// Whether @p o's centre is within @p d of one of @p sent's: a thing two cameras see, again.
+bool again(const ssg::Obstacle& o, const std::vector<ssg::Obstacle>& sent, double d)
+{
+  return std::any_of(sent.begin(), sent.end(), [&](const ssg::Obstacle& e) { return (e.center() - o.center()).norm() < d; });
+}
+
 double positive(const ros::NodeHandle& pnh, const std::string& name, double fallback)
 {
   double v = fallback;
@@ -101,10 +107,7 @@ void PerceptionNode::publishObjects(const ros::Time& stamp, bool is_stale, const
   std::vector<ssg::Obstacle> sent;
   for (const auto& [o, model] : all)
   {
-    bool again = false;
-    for (const auto& e : sent)
-      again = again || (e.center() - o->center()).norm() < 0.03;
-    if (again)
+    if (again(*o, sent, 0.03))
       continue;
     sent.push_back(*o);
     out.objects.push_back(ssg::toMsg(*o));
@@ -143,10 +146,7 @@ void PerceptionNode::publishObstacles(const ros::Time& stamp)
   for (std::size_t k = 0; k < views_.size(); ++k)
     for (auto o : views_[k].perceived.obstacles())
     {
-      bool again = false;
-      for (const auto& e : sent)
-        again = again || (e.center() - o.center()).norm() < 0.05;
-      if (again)
+      if (again(o, sent, 0.05))
         continue;
       sent.push_back(o);
       o.id = "seen_" + (views_.size() > 1 ? "c" + std::to_string(k) + "/" : std::string()) + o.id;

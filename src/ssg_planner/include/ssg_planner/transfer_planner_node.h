@@ -76,9 +76,9 @@ private:
   void onObstacles(const ssg_msgs::ObstacleArray::ConstPtr& msg);
   void onOctomap(const ssg_msgs::OctomapBinary::ConstPtr& msg);
   void onDetectedObjects(const ssg_msgs::DetectedObjects::ConstPtr& msg);
-  /// Puts each scene object that perception found where it was found (the sighting
-  /// nearest to where it was before); @return whether one moved.
-  bool applySightings(std::map<std::string, std::vector<Eigen::Isometry3d>> sightings);
+  /// Takes the latest sightings and puts each scene object that perception found where
+  /// it was found (the sighting nearest to where it was before), the planner's objects too.
+  void applySightings();
   /// Whether perception has found @p object, waiting up to ~object_wait for it.
   bool waitToSee(const std::string& object);
   void work();

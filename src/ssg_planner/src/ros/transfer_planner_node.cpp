@@ -258,10 +258,17 @@ void TransferPlannerNode::onDetectedObjects(const ssg_msgs::DetectedObjects::Con
   queue_cv_.notify_one();
 }
 
-bool TransferPlannerNode::applySightings(std::map<std::string, std::vector<Eigen::Isometry3d>> sightings)
+void TransferPlannerNode::applySightings()
 {
+  std::optional<std::map<std::string, std::vector<Eigen::Isometry3d>>> sightings;
+  {
+    std::lock_guard<std::mutex> lock(queue_mutex_);
+    sightings.swap(pending_sightings_);
+  }
+  if (!sightings)
+    return;
   bool moved = false;
-  for (const auto& [name, poses] : sightings)
+  for (const auto& [name, poses] : *sightings)
   {
     const Eigen::Isometry3d& was = world_->objectPose(name);
     const auto nearest = std::min_element(poses.begin(), poses.end(), [&](const auto& a, const auto& b) {
@@ -272,7 +279,8 @@ bool TransferPlannerNode::applySightings(std::map<std::string, std::vector<Eigen
     world_->setObjectPose(name, *nearest);
     moved = true;
   }
-  return moved;
+  if (moved && planner_)
+    planner_->restore();  // (the objects where they are now)
 }
 
 bool TransferPlannerNode::waitToSee(const std::string& object)
@@ -280,13 +288,7 @@ bool TransferPlannerNode::waitToSee(const std::string& object)
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(object_wait_);
   for (;;)
   {
-    std::optional<std::map<std::string, std::vector<Eigen::Isometry3d>>> sightings;
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      sightings.swap(pending_sightings_);
-    }
-    if (sightings && applySightings(std::move(*sightings)))
-      planner().restore();
+    applySightings();
     if (seen_.count(object))
       return true;
     if (ros::WallTime::now() > deadline || cancel_active_ || !ros::ok())
@@ -325,7 +327,6 @@ void TransferPlannerNode::work()
     std::map<int, Eigen::Isometry3d> bases;
     std::optional<std::uint64_t> graph_version;
     std::optional<std::vector<Obstacle>> obstacles;
-    std::optional<std::map<std::string, std::vector<Eigen::Isometry3d>>> sightings;
     {
       std::unique_lock<std::mutex> lock(queue_mutex_);
       queue_cv_.wait(lock, [this] {
@@ -337,7 +338,6 @@ void TransferPlannerNode::work()
       bases.swap(pending_bases_);
       graph_version.swap(pending_graph_version_);
       obstacles.swap(pending_obstacles_);
-      sightings.swap(pending_sightings_);
       if (pending_octree_)
         octree_ = std::move(pending_octree_);
       pending_octree_.reset();
@@ -352,8 +352,7 @@ void TransferPlannerNode::work()
     try
     {
       applyPending(bases, graph_version, std::move(obstacles));
-      if (sightings && applySightings(std::move(*sightings)) && planner_)
-        planner_->restore();  // (the objects where they are now)
+      applySightings();
     }
     catch (const std::exception& e)
     {

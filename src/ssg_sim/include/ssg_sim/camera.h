@@ -24,6 +24,9 @@ struct DepthCloud
   std::vector<float> xyz;
   Eigen::Isometry3d optical_in_world = Eigen::Isometry3d::Identity();
   int valid = 0;  ///< points that are not NaN
+
+  /// Every point in the world frame, in the frame's order (NaN where it is NaN).
+  std::vector<Eigen::Vector3f> worldPoints() const;
 };
 
 class DepthCamera

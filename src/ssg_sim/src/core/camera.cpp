@@ -77,4 +77,13 @@ const DepthCloud& DepthCamera::capture()
   }
   return cloud_;
 }
+std::vector<Eigen::Vector3f> DepthCloud::worldPoints() const
+{
+  const Eigen::Isometry3f T = optical_in_world.cast<float>();
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(xyz.size() / 3);
+  for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
+    out.push_back(T * Eigen::Vector3f(xyz[i], xyz[i + 1], xyz[i + 2]));
+  return out;
+}
 }  // namespace ssg_sim
