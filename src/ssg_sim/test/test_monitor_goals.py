@@ -11,6 +11,7 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Pose
+from sensor_msgs.msg import JointState
 from ssg_msgs.msg import BodyStates, ExecuteTransferAction, ExecuteTransferGoal, ResultCode
 
 
@@ -59,6 +60,19 @@ class TestMonitorGoals(unittest.TestCase):
         while not started and rospy.Time.now() < deadline:
             rospy.sleep(0.05)
         self.assertTrue(started, "no leg started")
+        # (the arm well on its way: a second of simulated time is not always that, with the
+        # camera and perception sharing the two cores with the simulator)
+        home_left = [1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1]
+        names = ["movo/left_%s_joint" % j for j in ("shoulder_pan", "shoulder_lift", "arm_half",
+                                                     "elbow", "wrist_spherical_1", "wrist_spherical_2", "wrist_3")]
+
+        def moved():
+            js = rospy.wait_for_message("/joint_states", JointState, timeout=10.0)
+            q = dict(zip(js.name, js.position))
+            return max(abs(q[n] - h) for n, h in zip(names, home_left)) > 0.05
+        deadline = rospy.Time.now() + rospy.Duration(30.0)
+        while not moved() and rospy.Time.now() < deadline:
+            rospy.sleep(0.05)
         rospy.sleep(1.0)
         self.client.cancel_goal()
         self.assertTrue(self.client.wait_for_result(rospy.Duration(30.0)))
@@ -72,7 +86,6 @@ class TestMonitorGoals(unittest.TestCase):
         first = res.plans[0].legs[0]
         self.assertEqual(first.purpose, "pick")
         # it starts where the canceled pick stopped, not at home
-        home_left = [1.5, 0.2, 0.15, 2.0, -2.0, 1.24, 1.1]
         self.assertGreater(max(abs(a - b) for a, b in zip(first.trajectory.points[0].positions, home_left)), 0.01)
         rospy.sleep(1.0)
         truth = rospy.wait_for_message("/ssg_sim/ground_truth", BodyStates, timeout=10.0)
