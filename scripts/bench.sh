@@ -11,7 +11,7 @@
 # baseline too.
 # Then the simulator: physics steps per second on the thesis scenes.
 # Writes out/bench_graph.md, out/bench_plan.md, out/bench_plan.csv,
-# out/bench_plan.png, out/bench_sim.md and out/bench_perception.md.  SEEDS (50) and CHAIN_SEEDS (10) set the runs.
+# out/bench_plan.png, out/bench_sim.md, out/bench_perception.md and out/bench_task.md (.json).  SEEDS (50) and CHAIN_SEEDS (10) set the runs.
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
 cd "$SSG_TOP"
@@ -37,3 +37,8 @@ echo
 echo "## Perception (segmentation; the MOVO head turned to the tables)"
 rosrun ssg_perception bench_perception config/scenes/movo_two_tables.yaml:0.3:0.5 \
   config/scenes/movo_three_tables.yaml:0.8:0.5 config/scenes/movo_three_tables.yaml:1.2:0.5 | tee out/bench_perception.md
+echo
+echo "## Task planning (problem generation plus planning, each engine; the case studies' whole plans)"
+rosrun ssg_task bench_task --repeats 3 --time-limit 10 --json out/bench_task.json \
+  --scenes config/scenes/grocery_four_arms_packing.yaml,config/scenes/grocery_movo_packing.yaml \
+  | tee out/bench_task.md

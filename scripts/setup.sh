@@ -41,10 +41,15 @@ if [ ! -x "$venv/bin/python" ]; then
   /usr/bin/python3 -m venv --system-site-packages "$venv"
 fi
 # xacro 1.13.3 is the ROS 1 release; 2.x is ROS 2's and cannot resolve $(find pkg).
-if ! "$venv/bin/python" -c "import xacro, sys; sys.exit(0 if xacro.__file__ else 1)" 2>/dev/null \
-   || [ "$("$venv/bin/pip" show xacro 2>/dev/null | sed -n 's/^Version: //p')" != "1.13.3" ]; then
-  echo "[setup] installing PyPI packages into the venv"
+# The venv is brought up to requirements.txt whenever that file changes (its hash is
+# kept in the venv).
+stamp="$venv/.requirements.sha256"
+want="$(sha256sum "$top/requirements.txt" | cut -d' ' -f1)"
+if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ] \
+   || ! "$venv/bin/python" -c "import xacro, unified_planning, up_tamer, up_lpg, up_fast_downward" 2>/dev/null; then
+  echo "[setup] installing PyPI packages into the venv (requirements.txt)"
   "$venv/bin/pip" install -q --disable-pip-version-check -r "$top/requirements.txt"
+  echo "$want" > "$stamp"
 else
-  echo "[setup] venv: xacro 1.13.3 present"
+  echo "[setup] venv: requirements.txt installed"
 fi

@@ -22,7 +22,7 @@ if [ $build_rc -ne 0 ]; then
 fi
 
 echo "[test] top-level tests (pytest test/)"
-python3 -m pytest -q "$SSG_TOP/test" --junitxml="$RESULTS/top/pytest.xml" -p no:cacheprovider
+python3 -m pytest -q "$SSG_TOP/test" "$SSG_TOP/src/ssg_task/test/unit" --junitxml="$RESULTS/top/pytest.xml" -p no:cacheprovider
 pytest_rc=$?
 
 echo "[test] results"

@@ -2,6 +2,8 @@
 // for every task of the scene (or for --o-init/--o-goal) the arm sequence and meet points.
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,7 +15,7 @@ namespace
 {
 const char* const kUsage =
     "usage: ssg_graph --scene FILE [--robots-dir DIR] [--o-init X Y Z --o-goal X Y Z]\n"
-    "                 [--no-disturbances]\n";
+    "                 [--no-disturbances] [--reach-json FILE]\n";
 
 /// Bad arguments: what is wrong, then the usage; exit code 2.
 int usage(const std::string& why)
@@ -29,8 +31,44 @@ int help()
             << "Prints the D-SSG of the scene, and the arm sequence and meet points of every task\n"
                "(or of the query from --o-init to --o-goal, world frame, m), then replays the scene's\n"
                "scripted disturbances and prints what each changes (not with --no-disturbances).\n"
+               "--reach-json FILE (- for stdout, then nothing else is printed) writes each arm's reach\n"
+               "sphere in its robot's base frame, for the task layer: {\"frame\", \"arms\": [{\"id\", \"robot\",\n"
+               "\"mobile\", \"base\": [x y z qx qy qz qw] (the robot's base in the world), \"center\": [x y z]\n"
+               "(the reach centre in the robot's base frame), \"radius\", \"inner\"} [m]]}.\n"
                "Exit code: 0, 1 a bad scene, 2 bad arguments.\n";
   return 0;
+}
+/// --reach-json: each arm's reach sphere in its robot's base frame; exit code 0, or 1
+/// when the file cannot be written.
+int writeReach(const ssg::World& world, const std::string& path)
+{
+  std::ofstream file;
+  if (path != "-")
+  {
+    file.open(path);
+    if (!file)
+    {
+      std::cerr << "ssg_graph: cannot write " << path << "\n";
+      return 1;
+    }
+  }
+  std::ostream& out = path == "-" ? std::cout : file;
+  out << std::setprecision(9) << "{\"frame\": \"" << world.scene().frame << "\", \"arms\": [";
+  for (std::size_t k = 0; k < world.arms().size(); ++k)
+  {
+    const auto& a = world.arms()[k];
+    const auto& robot = world.scene().robots[a.robot];
+    const Eigen::Vector3d c = a.root_in_base * a.sphere.center;
+    const Eigen::Vector3d t = robot.base_pose.translation();
+    const Eigen::Quaterniond q(robot.base_pose.rotation());
+    out << (k ? ", " : "") << "{\"id\": \"" << a.id << "\", \"robot\": \"" << robot.name
+        << "\", \"mobile\": " << (robot.mobile ? "true" : "false") << ", \"base\": [" << t.x() << ", " << t.y()
+        << ", " << t.z() << ", " << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "], \"center\": ["
+        << c.x() << ", " << c.y() << ", " << c.z() << "], \"radius\": " << a.sphere.radius
+        << ", \"inner\": " << a.sphere.inner << "}";
+  }
+  out << "]}\n";
+  return out ? 0 : 1;
 }
 }  // namespace
 
@@ -39,6 +77,7 @@ int main(int argc, char** argv)
   std::string scene, robots_dir;
   std::vector<double> o_init, o_goal;
   bool disturbances = true;
+  std::string reach_json;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -60,11 +99,11 @@ int main(int argc, char** argv)
       return help();
     if (a == "--no-disturbances")
       disturbances = false;
-    else if (a == "--scene" || a == "--robots-dir")
+    else if (a == "--scene" || a == "--robots-dir" || a == "--reach-json")
     {
       if (i + 1 >= argc)
         return usage(a + " needs a value");
-      (a == "--scene" ? scene : robots_dir) = argv[++i];
+      (a == "--scene" ? scene : a == "--robots-dir" ? robots_dir : reach_json) = argv[++i];
     }
     else if (a == "--o-init" || a == "--o-goal")
     {
@@ -88,6 +127,8 @@ int main(int argc, char** argv)
     opts.robots_dir = robots_dir;
     ssg::World world = ssg::World::load(scene, opts);
     const auto& g = world.graph();
+    if (!reach_json.empty())
+      return writeReach(world, reach_json);
     std::cout << "scene " << world.scene().name << " (" << scene << ")\n";
     ssg::printGraph(std::cout, g);
     auto report = [&](const std::string& title, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {

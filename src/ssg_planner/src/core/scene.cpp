@@ -147,7 +147,10 @@ static Scene parseScene(const std::string& file, const std::string& robots_dir_a
 
   Scene s;
   s.file = file;
-  r.keys(root, "", {"name", "frame", "graph", "robots", "bodies", "objects", "cameras", "tasks", "disturbances"},
+  // locations, base_poses and goals are the task layer's (ssg_task reads and checks them).
+  r.keys(root, "",
+         {"name", "frame", "graph", "robots", "bodies", "objects", "cameras", "tasks", "disturbances", "locations",
+          "base_poses", "goals"},
          {"name", "robots"});
   s.name = r.str(root["name"], "name");
   if (root["frame"])
