@@ -12,6 +12,7 @@ add_message_files(FILES
   DetectedObjects.msg
   GraspEvent.msg
   HeldObject.msg
+  KnowledgeChange.msg
   ManipulationLeg.msg
   ManipulationPlan.msg
   MeetPoint.msg
@@ -27,6 +28,8 @@ add_service_files(FILES
   Disturb.srv
   GetArmSequence.srv
   PlanArmMotion.srv
+  QueryKnowledge.srv
+  UpdateKnowledge.srv
 )
 add_action_files(FILES
   ExecuteTransfer.action

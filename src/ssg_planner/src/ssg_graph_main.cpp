@@ -34,7 +34,8 @@ int help()
                "--reach-json FILE (- for stdout, then nothing else is printed) writes each arm's reach\n"
                "sphere in its robot's base frame, for the task layer: {\"frame\", \"arms\": [{\"id\", \"robot\",\n"
                "\"mobile\", \"base\": [x y z qx qy qz qw] (the robot's base in the world), \"center\": [x y z]\n"
-               "(the reach centre in the robot's base frame), \"radius\", \"inner\"} [m]]}.\n"
+               "(the reach centre in the robot's base frame), \"radius\", \"inner\", \"root\": [x y z qx qy qz qw]\n"
+               "(the arm's root link in the robot's base frame)} [m]]}.\n"
                "Exit code: 0, 1 a bad scene, 2 bad arguments.\n";
   return 0;
 }
@@ -61,11 +62,14 @@ int writeReach(const ssg::World& world, const std::string& path)
     const Eigen::Vector3d c = a.root_in_base * a.sphere.center;
     const Eigen::Vector3d t = robot.base_pose.translation();
     const Eigen::Quaterniond q(robot.base_pose.rotation());
+    const Eigen::Vector3d rt = a.root_in_base.translation();
+    const Eigen::Quaterniond rq(a.root_in_base.rotation());
     out << (k ? ", " : "") << "{\"id\": \"" << a.id << "\", \"robot\": \"" << robot.name
         << "\", \"mobile\": " << (robot.mobile ? "true" : "false") << ", \"base\": [" << t.x() << ", " << t.y()
         << ", " << t.z() << ", " << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "], \"center\": ["
         << c.x() << ", " << c.y() << ", " << c.z() << "], \"radius\": " << a.sphere.radius
-        << ", \"inner\": " << a.sphere.inner << "}";
+        << ", \"inner\": " << a.sphere.inner << ", \"root\": [" << rt.x() << ", " << rt.y() << ", " << rt.z() << ", "
+        << rq.x() << ", " << rq.y() << ", " << rq.z() << ", " << rq.w() << "]}";
   }
   out << "]}\n";
   return out ? 0 : 1;

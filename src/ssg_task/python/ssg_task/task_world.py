@@ -102,6 +102,14 @@ class BasePose:
         return [self.x, self.y, self.z, self.yaw]
 
 
+def _rotation(q):
+    """The rotation matrix of unit quaternion (x, y, z, w)."""
+    x, y, z, w = q
+    return [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+
+
 def _dist(a, b):
     return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
 
@@ -128,7 +136,8 @@ class TaskWorld:
                 self.robots[r] = {"name": a["robot"], "mobile": bool(a["mobile"]), "arms": [],
                                   "pose": BasePose(b[0], b[1], b[2], yaw_of(b[3:7]))}
             n = pddl_name(a["id"])
-            self.arms[n] = {"id": a["id"], "robot": r, "center": list(a["center"]), "radius": float(a["radius"])}
+            self.arms[n] = {"id": a["id"], "robot": r, "center": list(a["center"]), "radius": float(a["radius"]),
+                            "root": list(a.get("root", [0, 0, 0, 0, 0, 0, 1]))}
             self.robots[r]["arms"].append(n)
         if not self.arms:
             raise SceneError("no arms in the reach data")
@@ -228,6 +237,15 @@ class TaskWorld:
             if r == robot and nominal.near(pose):
                 self.base_at[robot] = n
                 return
+
+    def base_from_root(self, arm, root_xyz, root_quat):
+        """The BasePose of @p arm's robot whose arm root is at @p root_xyz, @p root_quat
+        (the world frame; what the D-SSG's nodes give): base = root * root_in_base^-1."""
+        rib = self.arms[arm]["root"]
+        r_root, r_rib = _rotation(root_quat), _rotation(rib[3:7])
+        r_base = [[sum(r_root[i][k] * r_rib[j][k] for k in range(3)) for j in range(3)] for i in range(3)]
+        t = [root_xyz[i] - sum(r_base[i][k] * rib[k] for k in range(3)) for i in range(3)]
+        return BasePose(t[0], t[1], t[2], math.atan2(r_base[1][0], r_base[0][0]))
 
     def set_item(self, item, position=None, held_by=None):
         it = self.items[item]
