@@ -31,8 +31,13 @@ def test_the_case_studies_plan_every_item_into_the_bag(tmp_path, scene, items, e
     for f in ("domain.pddl", "problem.pddl", "plan.pddl"):
         assert (tmp_path / f).stat().st_size > 0
     plan = parse_plan((tmp_path / "plan.pddl").read_text())
-    placed = [a.args[2] for a in plan if a.name == "place" and a.args[3] == "bag"]
-    assert sorted(placed) == sorted(items)
+    # Where each item ends (LPG's search is randomised: a plan may put an item down on the
+    # way, or take one out again; the validator has checked that the goals hold at the end).
+    where = {}
+    for a in sorted(plan, key=lambda a: a.end):
+        if a.name == "place":
+            where[a.args[2]] = a.args[3]
+    assert where == {i: "bag" for i in items}, where
     assert any(a.name == "move_base" for a in plan)  # an item no arm reaches from where the base starts
     assert any(a.name == "handover" for a in plan)
 
