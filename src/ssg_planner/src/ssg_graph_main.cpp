@@ -31,7 +31,7 @@ int help()
             << "Prints the D-SSG of the scene, and the arm sequence and meet points of every task\n"
                "(or of the query from --o-init to --o-goal, world frame, m), then replays the scene's\n"
                "scripted disturbances and prints what each changes (not with --no-disturbances).\n"
-               "--reach-json FILE (- for stdout, then nothing else is printed) writes each arm's reach\n"
+               "--reach-json FILE (- for stdout) writes, in place of the above, each arm's reach\n"
                "sphere in its robot's base frame, for the task layer: {\"frame\", \"arms\": [{\"id\", \"robot\",\n"
                "\"mobile\", \"base\": [x y z qx qy qz qw] (the robot's base in the world), \"center\": [x y z]\n"
                "(the reach centre in the robot's base frame), \"radius\", \"inner\", \"root\": [x y z qx qy qz qw]\n"

@@ -79,31 +79,38 @@ class KnowledgeBase:
             for f in [f for f in self.facts if name in f[1:]]:
                 self.remove_fact(f)
             for k in [k for k in self.functions if name in k[1:]]:
-                del self.functions[k]
+                self._changed("remove", "function", (k, self.functions.pop(k)))
             for g in [g for g in self.goals if name in g[1:]]:
                 self.remove_goal(g)
             t = self.instances.pop(name)
             self._changed("remove", "instance", (name, t))
             return True
 
-    def add_fact(self, fact):
+    def _add(self, store, kind, fact):
+        """Adds @p fact to @p store (facts or goals), checked; whether it was new."""
         with self.lock:
             atom = self._atom(fact)
-            self._check_atom(atom, self.domain.predicates, "fact")
-            if atom in self.facts:
+            self._check_atom(atom, self.domain.predicates, kind)
+            if atom in store:
                 return False
-            self.facts.add(atom)
-            self._changed("add", "fact", atom)
+            store.add(atom)
+            self._changed("add", kind, atom)
             return True
 
-    def remove_fact(self, fact):
+    def _remove(self, store, kind, fact):
         with self.lock:
             atom = self._atom(fact)
-            if atom not in self.facts:
+            if atom not in store:
                 return False
-            self.facts.discard(atom)
-            self._changed("remove", "fact", atom)
+            store.discard(atom)
+            self._changed("remove", kind, atom)
             return True
+
+    def add_fact(self, fact):
+        return self._add(self.facts, "fact", fact)
+
+    def remove_fact(self, fact):
+        return self._remove(self.facts, "fact", fact)
 
     def set_facts(self, predicate, facts):
         """Makes the facts of @p predicate exactly @p facts (what a recomputed geometric
@@ -135,23 +142,10 @@ class KnowledgeBase:
             return True
 
     def add_goal(self, fact):
-        with self.lock:
-            atom = self._atom(fact)
-            self._check_atom(atom, self.domain.predicates, "goal")
-            if atom in self.goals:
-                return False
-            self.goals.add(atom)
-            self._changed("add", "goal", atom)
-            return True
+        return self._add(self.goals, "goal", fact)
 
     def remove_goal(self, fact):
-        with self.lock:
-            atom = self._atom(fact)
-            if atom not in self.goals:
-                return False
-            self.goals.discard(atom)
-            self._changed("remove", "goal", atom)
-            return True
+        return self._remove(self.goals, "goal", fact)
 
     def clear_goals(self):
         with self.lock:
@@ -183,6 +177,26 @@ class KnowledgeBase:
         with self.lock:
             static = self.domain.static_predicates()
             return {f for f in self.facts if f[0] in static}
+
+    def restore(self, snap):
+        """Puts the knowledge back as it was in @p snap (a snapshot()), change by change
+        (the listeners hear each): what makes an update all or nothing."""
+        with self.lock:
+            for g in sorted(self.goals - snap["goals"]):
+                self.remove_goal(g)
+            for f in sorted(self.facts - snap["facts"]):
+                self.remove_fact(f)
+            for n in sorted(set(self.instances) - set(snap["instances"])):
+                self.remove_instance(n)
+            for n, t in sorted(snap["instances"].items()):
+                if n not in self.instances:
+                    self.add_instance(n, t)
+            for f in sorted(snap["facts"] - self.facts):
+                self.add_fact(f)
+            for g in sorted(snap["goals"] - self.goals):
+                self.add_goal(g)
+            for k, v in sorted(snap["functions"].items()):
+                self.set_function(k[0], k[1:], v)
 
     def snapshot(self):
         """A copy of the instances, facts, functions and goals, for problem generation."""

@@ -48,38 +48,27 @@ def _typed_list(items):
     return out
 
 
-def _atoms(e, out):
-    """The positive atoms of a condition (through and, at start, at end, over all)."""
+_SKIPPED = {"or", "imply", "forall", "exists", "when", "=", "<", ">", "<=", ">=", "increase", "decrease", "assign",
+            "scale-up", "scale-down"}
+
+
+def _atoms(e, through_not, out):
+    """The atoms of a condition or an effect, through and, at start, at end and over all,
+    and with @p through_not through not as well (an effect's deletes); what the domains
+    here do not use (disjunctions, quantifiers, numeric terms) is passed over."""
     if not isinstance(e, list) or not e:
         return out
     head = e[0]
     if head == "and":
         for x in e[1:]:
-            _atoms(x, out)
+            _atoms(x, through_not, out)
     elif head in ("at", "over") and len(e) == 3:
-        _atoms(e[2], out)
-    elif head in ("not", "or", "imply", "forall", "exists", "=", "<", ">", "<=", ">=", "when"):
-        pass  # (the domains here use conjunctions of atoms only)
-    else:
-        out.append(tuple(e))
-    return out
-
-
-def _effect_predicates(e, out):
-    if not isinstance(e, list) or not e:
-        return out
-    head = e[0]
-    if head == "and":
-        for x in e[1:]:
-            _effect_predicates(x, out)
-    elif head in ("at", "over") and len(e) == 3:
-        _effect_predicates(e[2], out)
+        _atoms(e[2], through_not, out)
     elif head == "not":
-        _effect_predicates(e[1], out)
-    elif head in ("increase", "decrease", "assign", "scale-up", "scale-down"):
-        pass
-    else:
-        out.add(e[0])
+        if through_not and len(e) == 2:
+            _atoms(e[1], through_not, out)
+    elif head not in _SKIPPED:
+        out.append(tuple(e))
     return out
 
 
@@ -131,8 +120,8 @@ class Domain:
                 params = _typed_list(fields.get(":parameters", []))
                 cond = fields.get(":precondition", fields.get(":condition", []))
                 eff = fields.get(":effect", [])
-                self.actions[name] = Action(name, params, _atoms(cond, []), _effect_predicates(eff, set()),
-                                            key == ":durative-action")
+                self.actions[name] = Action(name, params, _atoms(cond, False, []),
+                                            {atom[0] for atom in _atoms(eff, True, [])}, key == ":durative-action")
         if self.name is None:
             raise PddlError("the domain has no name")
         self.temporal = any(a.durative for a in self.actions.values())

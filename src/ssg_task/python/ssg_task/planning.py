@@ -91,9 +91,7 @@ def _to_up_plan(problem, actions, temporal):
         ai = up.plans.ActionInstance(problem.action(a.name), tuple(em.ObjectExp(problem.object(x)) for x in a.args))
         acts.append((Fraction(a.start).limit_denominator(10 ** 6), ai,
                      Fraction(a.duration).limit_denominator(10 ** 6)) if temporal else ai)
-    if temporal:
-        return up.plans.TimeTriggeredPlan(acts)
-    return up.plans.SequentialPlan([ai for ai in acts])
+    return up.plans.TimeTriggeredPlan(acts) if temporal else up.plans.SequentialPlan(acts)
 
 
 def _validate(problem, plan):
@@ -163,8 +161,7 @@ def _worker_main():
     proto_out = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)
     proto_in = os.fdopen(os.dup(0), "rb")
-    _env()
-    import unified_planning.shortcuts  # noqa: F401  (the cold start, once)
+    _env()  # (the library's cold start, once)
     pickle.dump("ready", proto_out)
     proto_out.flush()
     while True:
@@ -255,6 +252,7 @@ class TaskPlanner:
             return PlanResult("error", message="the planning worker died")
         res.planning_time = time.monotonic() - t0
         return res
+
     def plan(self, domain_text, problem_text, engine="lpg", time_limit=10.0):
         if engine not in ENGINES:
             return PlanResult("error", message="unknown engine '%s' (known: %s)" % (engine, ", ".join(sorted(ENGINES))))

@@ -186,7 +186,6 @@ class TaskWorld:
                 self.goals.append(parse_fact(g))
             except PddlError as e:
                 raise SceneError("goals[%d]: %s" % (i, e))
-        self.spots = {}  # item -> the spot location it stands on when no scene location holds it
 
     @staticmethod
     def load(scene_path, reach, margin=0.0):
@@ -205,11 +204,6 @@ class TaskWorld:
 
     def reaches_point(self, arm, pose, point):
         return _dist(point, self.reach_center(arm, pose)) <= self.arms[arm]["radius"] - self.margin
-
-    def location_point(self, loc):
-        if loc in self.locations:
-            return self.locations[loc]["center"]
-        return self.spot_points[loc]
 
     def location_of(self, position):
         """The container whose region holds @p position (an item's centre), or None. (An
@@ -254,42 +248,44 @@ class TaskWorld:
             it["position"] = list(position)
 
     # ---- the knowledge ----------------------------------------------------------------
-    @property
-    def spot_points(self):
-        return {"at_" + i: it["position"] for i, it in self.items.items()}
-
     def item_location(self, item):
         it = self.items[item]
         if it["held_by"] is not None:
             return None
         return self.location_of(it["position"]) or "at_" + item
 
+    def location_points(self):
+        """{location: where items stand there}: the scene's locations' centres, and the
+        spot of each item that stands where no container holds it."""
+        out = {n: l["center"] for n, l in self.locations.items()}
+        for i, it in self.items.items():
+            loc = self.item_location(i)
+            if loc is not None and loc not in self.locations:
+                out[loc] = it["position"]
+        return out
+
     def instances(self):
-        out = {}
+        out = {l: "location" for l in self.location_points()}
         for r in self.robots:
             out[r] = "robot"
         for a in self.arms:
             out[a] = "arm"
         for p in self.poses:
             out[p] = "basepose"
-        for l in self.locations:
-            out[l] = "location"
         for i in self.items:
             out[i] = "item"
-            loc = self.item_location(i)
-            if loc is not None and loc not in self.locations:
-                out[loc] = "location"
         return out
 
     def all_locations(self):
-        return sorted(n for n, t in self.instances().items() if t == "location")
+        return sorted(self.location_points())
 
     def reach_facts(self):
         out = set()
+        points = sorted(self.location_points().items())
         for a in sorted(self.arms):
             for p in self.arm_poses(a):
-                for l in self.all_locations():
-                    if self.reaches_point(a, p, self.location_point(l)):
+                for l, point in points:
+                    if self.reaches_point(a, p, point):
                         out.add(("reaches", a, l, p))
         return out
 
@@ -334,11 +330,11 @@ class TaskWorld:
     def durations(self):
         """{(function, args...): seconds}: the motion layer's estimates."""
         out = {}
-        locs = self.all_locations()
+        points = sorted(self.location_points().items())
         for a, info in sorted(self.arms.items()):
             home = self.reach_center(a, self.base_at[info["robot"]])
-            for l in locs:
-                d = _dist(home, self.location_point(l))
+            for l, point in points:
+                d = _dist(home, point)
                 t = round(GRIP_TIME + 2.0 * d / TOOL_SPEED, 1)
                 out[("pick_time", a, l)] = t
                 out[("place_time", a, l)] = t

@@ -48,3 +48,17 @@ def test_removing_an_instance_removes_what_names_it():
     kb = fixture_kb()
     kb.remove_instance("cup")
     assert not any("cup" in f for f in kb.facts) and not any("cup" in g for g in kb.goals)
+
+
+def test_restore_puts_the_knowledge_back_as_it_was():
+    kb = fixture_kb()
+    before = kb.snapshot()
+    kb.add_instance("mug", "item")
+    kb.add_fact("(holding fixed_arm mug)")
+    kb.remove_fact("(free fixed_arm)")
+    kb.remove_goal("(in cup bin)")
+    kb.set_function("pick_time", ["fixed_arm", "bin"], 1.0)
+    kb.restore(before)
+    after = kb.snapshot()
+    for key in ("instances", "facts", "functions", "goals"):
+        assert after[key] == before[key], key
