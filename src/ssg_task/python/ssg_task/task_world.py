@@ -351,6 +351,22 @@ class TaskWorld:
                                                         + dyaw / BASE_TURN, 1)
         return out
 
+    # What the geometry decides, and so what refresh() sets again when it changes.
+    GEOMETRIC = ("reaches", "can_handover", "base_at", "in")
+
+    def refresh(self, kb):
+        """Brings KnowledgeBase @p kb up to this world after a base or an item moved: its new
+        instances, the GEOMETRIC facts exactly as the geometry gives them, the durations."""
+        for n, t in sorted(self.instances().items()):
+            if n not in kb.instances:
+                kb.add_instance(n, t)
+        facts = self.facts()
+        for pred in self.GEOMETRIC:
+            kb.set_facts(pred, [f for f in facts if f[0] == pred])
+        if kb.domain.temporal:
+            for k, v in sorted(self.durations().items()):
+                kb.set_function(k[0], k[1:], v)
+
     def fill(self, kb, goals=True):
         """Puts this world's instances, facts, durations (and goals) into KnowledgeBase @p kb."""
         for n, t in sorted(self.instances().items()):

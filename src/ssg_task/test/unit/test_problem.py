@@ -52,3 +52,19 @@ def test_a_pushed_base_changes_the_reach_of_the_pose_it_is_at():
     assert ("can_handover", "fixed_arm", "fixed_base", "rover_arm", "rover_start") not in facts
     w.set_base("rover", BasePose(1.8, 0.0, 0.0, 0.0))
     assert ("base_at", "rover_by_bin") in w.facts()
+
+
+def test_refresh_after_a_base_moved_sets_the_geometric_facts_again():
+    from ssg_task.task_world import BasePose
+    kb = fixture_kb()
+    w = fixture_world()
+    w.set_base("rover", BasePose(1.5, 0.6, 0.0, 0.0))  # pushed off its start
+    w.refresh(kb)
+    assert kb.query("(base_at ?b)") == [("base_at", "fixed_base"), ("base_at", "rover_start")]
+    assert not kb.holds("(can_handover fixed_arm fixed_base rover_arm rover_start)")
+    w.set_base("rover", BasePose(1.8, 0.0, 0.0, 0.0))  # driven to the bin
+    w.refresh(kb)
+    assert kb.query("(base_at ?b)") == [("base_at", "fixed_base"), ("base_at", "rover_by_bin")]
+    assert kb.holds("(can_handover fixed_arm fixed_base rover_arm rover_start)")  # (nominal again)
+    assert kb.holds("(reaches rover_arm bin rover_by_bin)")
+    assert kb.holds("(free fixed_arm)")  # (what the geometry does not decide is left alone)
