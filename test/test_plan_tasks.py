@@ -19,13 +19,17 @@ def plan_tasks(*args, timeout=300):
                           + [str(a) for a in args], capture_output=True, text=True, timeout=timeout)
 
 
-@pytest.mark.parametrize("scene,items,engine", [
-    ("grocery_movo_packing", ["pringles", "tea_box", "cereal", "soup_can"], "lpg"),
-    ("grocery_four_arms_packing", ["soup_can", "tea_box", "bean_can", "pasta_box", "juice_can"], "lpg"),
-    ("grocery_four_arms_packing", ["soup_can", "tea_box", "bean_can", "pasta_box", "juice_can"], "fast-downward"),
+# (i): the right arm alone could carry every item, driving the base where needed; (ii):
+# only fanuc_a reaches the shelf and only the MOVO the bag, so every item is handed over.
+@pytest.mark.parametrize("scene,items,engine,handover", [
+    ("grocery_movo_packing", ["pringles", "tea_box", "cereal", "soup_can"], "lpg", False),
+    ("grocery_four_arms_packing", ["soup_can", "tea_box", "bean_can", "pasta_box", "juice_can"], "lpg", True),
+    ("grocery_four_arms_packing", ["soup_can", "tea_box", "bean_can", "pasta_box", "juice_can"], "fast-downward",
+     True),
 ])
-def test_the_case_studies_plan_every_item_into_the_bag(tmp_path, scene, items, engine):
-    r = plan_tasks("--scene", SCENES / (scene + ".yaml"), "--out", tmp_path, "--engine", engine)
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_the_case_studies_plan_every_item_into_the_bag(tmp_path, scene, items, engine, handover, seed):
+    r = plan_tasks("--scene", SCENES / (scene + ".yaml"), "--out", tmp_path, "--engine", engine, "--seed", seed)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "validated" in r.stdout
     for f in ("domain.pddl", "problem.pddl", "plan.pddl"):
@@ -39,7 +43,18 @@ def test_the_case_studies_plan_every_item_into_the_bag(tmp_path, scene, items, e
             where[a.args[2]] = a.args[3]
     assert where == {i: "bag" for i in items}, where
     assert any(a.name == "move_base" for a in plan)  # an item no arm reaches from where the base starts
-    assert any(a.name == "handover" for a in plan)
+    if handover:
+        assert sum(a.name == "handover" for a in plan) >= len(items)
+
+
+def test_one_seed_gives_one_plan(tmp_path):
+    plans = []
+    for k in range(2):
+        out = tmp_path / str(k)
+        r = plan_tasks("--scene", SCENES / "grocery_four_arms_packing.yaml", "--out", out, "--seed", 5)
+        assert r.returncode == 0, r.stdout + r.stderr
+        plans.append((out / "plan.pddl").read_text())
+    assert plans[0] == plans[1]
 
 
 def test_a_goal_no_arm_can_reach_has_no_plan(tmp_path):

@@ -111,7 +111,8 @@ def _validate(problem, plan):
 
 def handle(req):
     """One request, in the worker (or in-process, for tests): {"op": "plan" | "validate",
-    "domain", "problem" (texts), "engine", "timeout", "plan" (PlanActions, validate)}."""
+    "domain", "problem" (texts), "engine", "timeout", "seed" (LPG's), "plan" (PlanActions,
+    validate)}."""
     from unified_planning.engines import PlanGenerationResultStatus as S
     from unified_planning.io import PDDLReader
     _env()
@@ -129,8 +130,10 @@ def handle(req):
         return PlanResult("solved" if ok else "invalid", req["plan"], "" if ok else why, validated=ok)
     import unified_planning.shortcuts as ups
     engine = req["engine"]
+    # LPG's local search is randomised: its seed makes a plan reproducible.
+    params = {"-seed": str(int(req.get("seed", 1)))} if engine == "lpg" else {}
     try:
-        with ups.OneshotPlanner(name=_engine_name(engine)) as p:
+        with ups.OneshotPlanner(name=_engine_name(engine), params=params) as p:
             kwargs = {"timeout": req["timeout"]} if engine != "tamer" else {}
             r = p.solve(problem, **kwargs)
     except Exception as e:
@@ -253,11 +256,12 @@ class TaskPlanner:
         res.planning_time = time.monotonic() - t0
         return res
 
-    def plan(self, domain_text, problem_text, engine="lpg", time_limit=10.0):
+    def plan(self, domain_text, problem_text, engine="lpg", time_limit=10.0, seed=1):
+        """A validated plan, or why not. @p seed: LPG's (its search is randomised)."""
         if engine not in ENGINES:
             return PlanResult("error", message="unknown engine '%s' (known: %s)" % (engine, ", ".join(sorted(ENGINES))))
         req = {"op": "plan", "domain": domain_text, "problem": problem_text, "engine": engine,
-               "timeout": float(time_limit), "temporal": ENGINES[engine]}
+               "timeout": float(time_limit), "temporal": ENGINES[engine], "seed": int(seed)}
         return self._ask(req, float(time_limit) + 2.0)
 
     def validate(self, domain_text, problem_text, actions, temporal=True):
