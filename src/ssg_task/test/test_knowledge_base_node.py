@@ -23,8 +23,12 @@ class TestKnowledgeBaseNode(unittest.TestCase):
         rospy.init_node("test_knowledge_base_node")
         cls.lock = threading.Lock()
         cls.changes = []
-        rospy.Subscriber("knowledge/changes", KnowledgeChange, cls.on_change)
+        changes = rospy.Subscriber("knowledge/changes", KnowledgeChange, cls.on_change)
         rospy.wait_for_service("knowledge/query", timeout=60.0)
+        # (changes are not latched: one published before the connection is made is not heard)
+        end = time.time() + 30.0
+        while changes.get_num_connections() == 0 and time.time() < end:
+            time.sleep(0.05)
         cls.query = rospy.ServiceProxy("knowledge/query", QueryKnowledge)
         cls.update = rospy.ServiceProxy("knowledge/update", UpdateKnowledge)
         cls.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
